@@ -1,0 +1,60 @@
+"""Benchmarks behind ``smallsize bench``: medians of repeated timed runs."""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from dataclasses import dataclass
+
+from robot_ctrl import (
+    MODES,
+    EstimatorConfig,
+    HeadingController,
+    MotionCommand,
+    RobotParams,
+    SensorSample,
+)
+
+CONTROL_BUDGET_US = 1e6 / 140.0
+
+
+@dataclass(frozen=True)
+class ControlBench:
+    """Median cost of one ``HeadingController.step`` per mode, µs."""
+
+    step_us: dict[str, float]
+    budget_us: float = CONTROL_BUDGET_US
+
+
+def _samples(n: int) -> list[SensorSample]:
+    """A turning robot's readings: a compass sample every 7th period (20 Hz of 140 Hz)."""
+    out = []
+    for k in range(n):
+        t = k / 140.0
+        w = 2.0 * math.sin(0.5 * t)
+        wheels = tuple(0.08 * w + 0.3 * math.sin(t + i) for i in range(4))
+        compass = math.atan2(math.sin(0.3 * t), math.cos(0.3 * t)) if k % 7 == 0 else None
+        out.append(SensorSample(wheel_speeds_mps=wheels, gyro_rad_s=w, compass_rad=compass))
+    return out
+
+
+def bench_control(steps: int = 1400, repeats: int = 15) -> ControlBench:
+    """Time ``steps`` controller steps ``repeats`` times per mode; report medians in µs."""
+    samples = _samples(steps)
+    command = MotionCommand(vx_mps=0.3, vy_mps=0.5, heading_rad=1.0)
+    result: dict[str, float] = {}
+    for mode in MODES:
+        ctrl = HeadingController(mode, RobotParams(), EstimatorConfig(), dt_s=1.0 / 140.0)
+        for s in samples[:100]:  # warm up
+            ctrl.step(s, command)
+        per_step = []
+        for _ in range(repeats):
+            ctrl.reset(0.0)
+            step = ctrl.step
+            t0 = time.perf_counter()
+            for s in samples:
+                step(s, command)
+            per_step.append((time.perf_counter() - t0) / steps * 1e6)
+        result[mode] = statistics.median(per_step)
+    return ControlBench(step_us=result)

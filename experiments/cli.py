@@ -1,0 +1,92 @@
+"""The ``smallsize`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from experiments import __version__
+
+
+def _cmd_bench_control(args: argparse.Namespace) -> int:
+    from experiments.bench import bench_control
+
+    result = bench_control()
+    if args.json:
+        print(json.dumps({"step_us": {k: round(v, 3) for k, v in result.step_us.items()}}))
+        return 0
+    print(f"HeadingController.step, median of repeated runs (budget {result.budget_us:.0f} µs "
+          "at 140 Hz)")
+    for mode, us in result.step_us.items():
+        print(f"  {mode:8s} {us:8.2f} µs   {100.0 * us / result.budget_us:5.2f} % of budget")
+    return 0
+
+
+def _cmd_config_dump(args: argparse.Namespace) -> int:
+    from robot_ctrl import ControllerConfig, config_to_toml
+
+    text = config_to_toml(ControllerConfig())
+    if args.out:
+        Path(args.out).write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _cmd_config_check(args: argparse.Namespace) -> int:
+    from robot_ctrl import load_config
+
+    try:
+        cfg = load_config(args.file)
+    except (OSError, ValueError) as exc:
+        print(f"{args.file}: {exc}", file=sys.stderr)
+        return 2
+    print(f"{args.file}: ok ({cfg.robot.wheel_count} wheels, "
+          f"K = {cfg.estimator.complementary_gain_per_s:g} /s, "
+          f"fr = {cfg.estimator.cutoff_hz:.3f} Hz)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``smallsize`` (subcommands register here)."""
+    parser = argparse.ArgumentParser(
+        prog="smallsize",
+        description="RoboCup SSL heading control, simulation and vision toolkit.")
+    parser.add_argument("--version", action="version", version=f"smallsize {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    bench = sub.add_parser("bench", help="performance benchmarks")
+    bench_sub = bench.add_subparsers(dest="bench_command", metavar="TARGET")
+    control = bench_sub.add_parser("control", help="cost of one HeadingController.step per mode")
+    control.add_argument("--json", action="store_true", help="print JSON")
+    control.set_defaults(func=_cmd_bench_control)
+
+    config = sub.add_parser("config", help="robot controller configuration (TOML)")
+    config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")
+    dump = config_sub.add_parser("dump", help="write the default configuration as TOML")
+    dump.add_argument("--out", help="file to write (default: stdout)")
+    dump.set_defaults(func=_cmd_config_dump)
+    check = config_sub.add_parser("check", help="validate a configuration file")
+    check.add_argument("file")
+    check.set_defaults(func=_cmd_config_check)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``smallsize`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func = getattr(args, "func", None)
+    if func is None:
+        # A group without its subcommand: show that group's help.
+        parser.parse_args([*(argv if argv is not None else sys.argv[1:]), "--help"])
+        return 2
+    return int(func(args))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,176 @@
+"""The robot's 140 Hz heading and motion loop (the paper's Fig. 2, with better estimators)."""
+
+from __future__ import annotations
+
+import math
+
+from robot_ctrl.angles import is_wrapped, unwrap_step, wrap
+from robot_ctrl.estimators import HeadingEstimator, make_estimator
+from robot_ctrl.estimators.base import usable_wheel_speeds
+from robot_ctrl.kinematics import OmniKinematics
+from robot_ctrl.params import ControllerGains, EstimatorConfig, RobotParams
+from robot_ctrl.pid import PID
+from robot_ctrl.types import MotionCommand, SensorSample, WheelCommand
+
+
+class HeadingController:
+    """Sensor sample and motion command in, wheel setpoints and motor voltages out.
+
+    One :meth:`step` per control period:
+
+    1. the estimator turns the sample into a heading θ; the controller keeps
+       it unwrapped as θu (``θu += wrap(θ − θu)``);
+    2. heading error ``e = wrap(θ* − θ)`` for targets in [-π, π), or
+       ``e = θ* − θu`` for targets beyond (a 270° or 360° turn);
+    3. the heading PID turns e into a yaw-rate command ω*, within
+       ``max_yaw_rate_rad_s``;
+    4. the translation command (robot frame) and ω* are slew-limited
+       (``max_accel_mps2``, ``max_yaw_accel_rad_s2``) so the wheels do not
+       slip because of the controller itself;
+    5. decomposition ``m* = D·[vx, vy, ω]`` (eq. 1); when one wheel setpoint
+       exceeds ``max_wheel_speed_mps`` all are scaled by the same factor, so
+       the direction of motion is kept;
+    6. per wheel a speed PI loop with back-EMF feedforward:
+       ``V = f·kv·m* + kp·(m* − m) + ki·∫(m* − m)dt`` with ``kv = kt·gear/r``,
+       clamped to the supply and to the current limit
+       (``|V − kv·m| ≤ I_max·R_w``), integrating only when not clamped.
+
+    Missing or non-finite readings never reach the outputs: the estimator
+    holds or predicts, a wheel without a speed reading gets its feedforward
+    voltage only. A non-finite command is ignored (the previous command
+    stays) and counted in ``rejected_commands``.
+
+    Args:
+        mode: estimator, "encoder" | "fusion" | "kalman".
+        params: nominal robot parameters.
+        config: estimator configuration.
+        dt_s: control period, s.
+        gains: loop gains.
+    """
+
+    def __init__(self, mode: str, params: RobotParams, config: EstimatorConfig,
+                 dt_s: float = 1.0 / 140.0, gains: ControllerGains | None = None) -> None:
+        self.mode = mode
+        self.params = params
+        self.config = config
+        self.gains = gains if gains is not None else ControllerGains()
+        self.dt_s = dt_s
+        self.estimator: HeadingEstimator = make_estimator(mode, params, config, dt_s)
+        self.kinematics = OmniKinematics.from_params(params)
+        g = self.gains
+        self.heading_pid = PID(g.heading_kp_per_s, g.heading_ki_per_s2, g.heading_kd, dt_s,
+                               params.max_yaw_rate_rad_s, g.heading_integral_limit_rad_s,
+                               g.heading_derivative_tau_s, g.heading_integral_band_rad)
+        n = params.wheel_count
+        self._wheel_integral_v = [0.0] * n
+        self._kv = params.volts_per_mps
+        self._current_window_v = params.motor_current_limit_a * params.motor_resistance_ohm
+        self._dv_max = params.max_accel_mps2 * dt_s
+        self._dw_max = params.max_yaw_accel_rad_s2 * dt_s
+        self.rejected_commands = 0
+        self.reset(0.0)
+
+    def reset(self, heading_rad: float) -> None:
+        """Start from rest at a known heading; hold it until commanded otherwise.
+
+        The compass is not re-referenced: its readings stay world-frame.
+        """
+        self.estimator.reset(heading_rad)
+        self.heading_rad = self.estimator.heading_rad
+        self.heading_unwrapped_rad = self.heading_rad
+        self.heading_pid.reset(self.heading_unwrapped_rad)
+        self.command = MotionCommand(0.0, 0.0, self.heading_rad)
+        self.vx_ref_mps = 0.0
+        self.vy_ref_mps = 0.0
+        self.omega_ref_rad_s = 0.0
+        self.heading_error_rad = 0.0
+        self.motor_current_a = 0.0
+        for i in range(len(self._wheel_integral_v)):
+            self._wheel_integral_v[i] = 0.0
+
+    def _accept(self, command: MotionCommand) -> None:
+        if (math.isfinite(command.vx_mps) and math.isfinite(command.vy_mps)
+                and math.isfinite(command.heading_rad)):
+            self.command = command
+        else:
+            self.rejected_commands += 1
+
+    def step(self, sample: SensorSample, command: MotionCommand | None = None) -> WheelCommand:
+        """One control period. ``command=None`` keeps the previous command."""
+        if command is not None:
+            self._accept(command)
+        p = self.params
+        est = self.estimator
+        theta = est.update(sample)
+        self.heading_rad = theta
+        self.heading_unwrapped_rad = unwrap_step(self.heading_unwrapped_rad, theta)
+
+        target = self.command.heading_rad
+        if is_wrapped(target):
+            error = wrap(target - theta)
+        else:
+            error = target - self.heading_unwrapped_rad
+        self.heading_error_rad = error
+        omega_cmd = self.heading_pid.step(error, self.heading_unwrapped_rad)
+
+        # Slew limits (norm-limited for translation).
+        dvx = self.command.vx_mps - self.vx_ref_mps
+        dvy = self.command.vy_mps - self.vy_ref_mps
+        dv = math.hypot(dvx, dvy)
+        if dv > self._dv_max:
+            scale = self._dv_max / dv
+            dvx *= scale
+            dvy *= scale
+        self.vx_ref_mps += dvx
+        self.vy_ref_mps += dvy
+        dw = omega_cmd - self.omega_ref_rad_s
+        dw = min(self._dw_max, max(-self._dw_max, dw))
+        self.omega_ref_rad_s += dw
+
+        # Eq. 1, then scale all wheels together if one is too fast.
+        setpoints = self.kinematics.wheel_speeds(self.vx_ref_mps, self.vy_ref_mps,
+                                                 self.omega_ref_rad_s)
+        peak = max(abs(s) for s in setpoints)
+        if peak > p.max_wheel_speed_mps:
+            k = p.max_wheel_speed_mps / peak
+            setpoints = tuple(s * k for s in setpoints)
+
+        voltages = self._wheel_loops(setpoints, sample.wheel_speeds_mps)
+        est.observe_motor_current(self.motor_current_a)
+        return WheelCommand(speeds_mps=setpoints, voltages_v=voltages)
+
+    def _wheel_loops(self, setpoints: tuple[float, ...],
+                     measured: tuple[float, ...] | None) -> tuple[float, ...]:
+        g = self.gains
+        p = self.params
+        dt = self.dt_s
+        kv = self._kv
+        vmax = p.supply_voltage_v
+        window = self._current_window_v
+        usable = usable_wheel_speeds(measured, len(setpoints),
+                                     self.config.wheel_speed_limit_mps)
+        out = []
+        total_current = 0.0
+        for i, sp in enumerate(setpoints):
+            if usable:
+                speed = measured[i]  # type: ignore[index]
+                err = sp - speed
+            else:
+                speed = sp
+                err = 0.0
+            unclamped = (g.wheel_feedforward * kv * sp + g.wheel_kp_v_per_mps * err
+                         + self._wheel_integral_v[i])
+            emf = kv * speed
+            lo = max(-vmax, emf - window)
+            hi = min(vmax, emf + window)
+            if lo > hi:  # back-EMF beyond the supply: best effort at the nearer bound
+                lo = hi = vmax if emf > 0 else -vmax
+            clamped = min(hi, max(lo, unclamped))
+            if clamped == unclamped or (unclamped > hi and err < 0) or (unclamped < lo and err > 0):
+                self._wheel_integral_v[i] += g.wheel_ki_v_per_m * dt * err
+                limit = vmax
+                self._wheel_integral_v[i] = min(limit, max(-limit, self._wheel_integral_v[i]))
+            out.append(clamped)
+            total_current += abs(clamped - emf) / p.motor_resistance_ohm
+        self.motor_current_a = total_current
+        return tuple(out)

@@ -1,0 +1,65 @@
+"""Boundary types of the on-robot controller.
+
+Every value is SI: metres, seconds, radians, volts. The robot frame is the
+paper's (DESIGN.md §3): Y forward, X to the right, ω counter-clockwise
+positive. Headings are in the world frame (SSL-Vision's), counter-clockwise
+from the field's +x axis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class SensorSample:
+    """One control period's sensor readings.
+
+    Attributes:
+        wheel_speeds_mps: wheel surface speeds from the encoders over the period
+            that just ended, m/s, one per wheel in the order of
+            ``RobotParams.wheel_angles_deg`` (positive drives the robot
+            counter-clockwise about its centre). ``None`` when missing.
+        gyro_rad_s: yaw rate from the MEMS gyro, rad/s, counter-clockwise
+            positive. ``None`` when missing.
+        compass_rad: heading from the digital compass in the world frame, rad
+            (the driver has already added the configured offset between
+            magnetic north and the field's x axis). ``None`` between compass
+            samples (the compass runs at 20 Hz, the loop at 140 Hz).
+    """
+
+    wheel_speeds_mps: tuple[float, ...] | None
+    gyro_rad_s: float | None
+    compass_rad: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class MotionCommand:
+    """What the team AI asks of the robot.
+
+    Attributes:
+        vx_mps: translation velocity to the robot's right, m/s (robot frame).
+        vy_mps: translation velocity forward, m/s (robot frame).
+        heading_rad: heading target in the world frame, rad. A value in
+            [-π, π) is reached by the shortest turn. A value outside [-π, π)
+            (π itself, 3π/2, 2π, ...) is a target on the controller's
+            unwrapped heading, so ``2π`` from a start at 0 turns once
+            counter-clockwise instead of standing still.
+    """
+
+    vx_mps: float
+    vy_mps: float
+    heading_rad: float
+
+
+@dataclass(frozen=True, slots=True)
+class WheelCommand:
+    """What the controller sends to the motor drivers.
+
+    Attributes:
+        speeds_mps: wheel surface-speed setpoints, m/s, one per wheel.
+        voltages_v: motor terminal voltages, V, within ± the supply voltage.
+    """
+
+    speeds_mps: tuple[float, ...]
+    voltages_v: tuple[float, ...]

@@ -1,0 +1,1 @@
+"""strategy package (built in a later issue)."""

@@ -1,0 +1,1 @@
+"""vision package (built in a later issue)."""
