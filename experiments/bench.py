@@ -58,3 +58,51 @@ def bench_control(steps: int = 1400, repeats: int = 15) -> ControlBench:
             per_step.append((time.perf_counter() - t0) / steps * 1e6)
         result[mode] = statistics.median(per_step)
     return ControlBench(step_us=result)
+
+
+@dataclass(frozen=True)
+class SimBench:
+    """Real-time factors (simulated seconds per wall second), medians of repeats."""
+
+    rtf_single: float
+    rtf_12_robots: float
+
+
+def _single_robot_world():
+    from sim2d import Field, World
+
+    world = World(Field.lab(), seed=1)
+    world.add_robot("blue", 0, -2.0, 0.0, 0.0, mode="fusion")
+    world.command("blue", 0, MotionCommand(vx_mps=0.1, vy_mps=0.3, heading_rad=1.0))
+    return world
+
+
+def _twelve_robot_world():
+    from sim2d import Field, World
+
+    world = World(Field.division_b(), seed=2)
+    for team, side in (("blue", -1.0), ("yellow", 1.0)):
+        for i in range(6):
+            world.add_robot(team, i, side * (0.6 + 0.6 * i), 0.9 * ((i % 3) - 1), 0.0,
+                            mode="fusion")
+            world.command(team, i, MotionCommand(0.3 * math.sin(i), 0.6, 0.5 * i - 1.0))
+    world.add_ball(0.0, 0.0, 1.5, 0.7)
+    return world
+
+
+def _rtf(make_world, sim_s: float, repeats: int) -> float:
+    rates = []
+    for _ in range(repeats):
+        world = make_world()
+        world.run_for(0.2)  # warm up (compiled kernels, caches)
+        t0 = time.perf_counter()
+        world.run_for(sim_s)
+        rates.append(sim_s / (time.perf_counter() - t0))
+    return statistics.median(rates)
+
+
+def bench_sim(sim_s: float = 5.0, repeats: int = 5) -> SimBench:
+    """Real-time factor of one robot on the lab floor and of 12 robots and a ball on
+    Division B, sensors and controllers running."""
+    return SimBench(rtf_single=_rtf(_single_robot_world, sim_s, repeats),
+                    rtf_12_robots=_rtf(_twelve_robot_world, sim_s, repeats))

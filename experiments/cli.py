@@ -25,6 +25,20 @@ def _cmd_bench_control(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_sim(args: argparse.Namespace) -> int:
+    from experiments.bench import bench_sim
+
+    result = bench_sim()
+    if args.json:
+        print(json.dumps({"rtf_single": round(result.rtf_single, 2),
+                          "rtf_12_robots": round(result.rtf_12_robots, 2)}))
+        return 0
+    print("Simulated seconds per wall second (median of 5 runs of 5 s)")
+    print(f"  one robot, lab floor             {result.rtf_single:7.1f} x real time")
+    print(f"  12 robots + ball, Division B     {result.rtf_12_robots:7.1f} x real time")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -64,6 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
     control = bench_sub.add_parser("control", help="cost of one HeadingController.step per mode")
     control.add_argument("--json", action="store_true", help="print JSON")
     control.set_defaults(func=_cmd_bench_control)
+    sim = bench_sub.add_parser("sim", help="simulator real-time factors")
+    sim.add_argument("--json", action="store_true", help="print JSON")
+    sim.set_defaults(func=_cmd_bench_sim)
 
     config = sub.add_parser("config", help="robot controller configuration (TOML)")
     config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")

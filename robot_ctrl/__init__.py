@@ -21,7 +21,7 @@ from robot_ctrl.params import (
     load_config,
 )
 from robot_ctrl.pid import PID
-from robot_ctrl.types import MotionCommand, SensorSample, WheelCommand
+from robot_ctrl.types import MotionCommand, Pose2D, SensorSample, WheelCommand
 
 __all__ = [
     "MODES",
@@ -33,6 +33,7 @@ __all__ = [
     "HeadingEstimator",
     "MotionCommand",
     "OmniKinematics",
+    "Pose2D",
     "RobotParams",
     "SensorSample",
     "WheelCommand",

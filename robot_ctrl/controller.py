@@ -65,6 +65,12 @@ class HeadingController:
         self._wheel_integral_v = [0.0] * n
         self._kv = params.volts_per_mps
         self._current_window_v = params.motor_current_limit_a * params.motor_resistance_ohm
+        self._ff_v_per_mps = self.gains.wheel_feedforward * self._kv
+        self._kp_v_per_mps = self.gains.wheel_kp_v_per_mps
+        self._ki_dt_v_per_m = self.gains.wheel_ki_v_per_m * dt_s
+        self._vmax = params.supply_voltage_v
+        self._inv_resistance = 1.0 / params.motor_resistance_ohm
+        self._wheel_limit_mps = config.wheel_speed_limit_mps
         self._dv_max = params.max_accel_mps2 * dt_s
         self._dw_max = params.max_yaw_accel_rad_s2 * dt_s
         self.rejected_commands = 0
@@ -85,7 +91,9 @@ class HeadingController:
         self.omega_ref_rad_s = 0.0
         self.heading_error_rad = 0.0
         self.motor_current_a = 0.0
-        for i in range(len(self._wheel_integral_v)):
+        n = len(self._wheel_integral_v)
+        self.last_output = WheelCommand((0.0,) * n, (0.0,) * n)
+        for i in range(n):
             self._wheel_integral_v[i] = 0.0
 
     def _accept(self, command: MotionCommand) -> None:
@@ -130,25 +138,30 @@ class HeadingController:
         # Eq. 1, then scale all wheels together if one is too fast.
         setpoints = self.kinematics.wheel_speeds(self.vx_ref_mps, self.vy_ref_mps,
                                                  self.omega_ref_rad_s)
-        peak = max(abs(s) for s in setpoints)
+        peak = 0.0
+        for s in setpoints:
+            if abs(s) > peak:
+                peak = abs(s)
         if peak > p.max_wheel_speed_mps:
             k = p.max_wheel_speed_mps / peak
             setpoints = tuple(s * k for s in setpoints)
 
         voltages = self._wheel_loops(setpoints, sample.wheel_speeds_mps)
         est.observe_motor_current(self.motor_current_a)
-        return WheelCommand(speeds_mps=setpoints, voltages_v=voltages)
+        self.last_output = WheelCommand(speeds_mps=setpoints, voltages_v=voltages)
+        return self.last_output
 
     def _wheel_loops(self, setpoints: tuple[float, ...],
                      measured: tuple[float, ...] | None) -> tuple[float, ...]:
-        g = self.gains
-        p = self.params
-        dt = self.dt_s
         kv = self._kv
-        vmax = p.supply_voltage_v
+        ff = self._ff_v_per_mps
+        kp = self._kp_v_per_mps
+        ki_dt = self._ki_dt_v_per_m
+        vmax = self._vmax
         window = self._current_window_v
-        usable = usable_wheel_speeds(measured, len(setpoints),
-                                     self.config.wheel_speed_limit_mps)
+        inv_r = self._inv_resistance
+        integral = self._wheel_integral_v
+        usable = usable_wheel_speeds(measured, len(setpoints), self._wheel_limit_mps)
         out = []
         total_current = 0.0
         for i, sp in enumerate(setpoints):
@@ -158,19 +171,29 @@ class HeadingController:
             else:
                 speed = sp
                 err = 0.0
-            unclamped = (g.wheel_feedforward * kv * sp + g.wheel_kp_v_per_mps * err
-                         + self._wheel_integral_v[i])
+            unclamped = ff * sp + kp * err + integral[i]
             emf = kv * speed
-            lo = max(-vmax, emf - window)
-            hi = min(vmax, emf + window)
+            lo = emf - window
+            if lo < -vmax:
+                lo = -vmax
+            hi = emf + window
+            if hi > vmax:
+                hi = vmax
             if lo > hi:  # back-EMF beyond the supply: best effort at the nearer bound
                 lo = hi = vmax if emf > 0 else -vmax
-            clamped = min(hi, max(lo, unclamped))
-            if clamped == unclamped or (unclamped > hi and err < 0) or (unclamped < lo and err > 0):
-                self._wheel_integral_v[i] += g.wheel_ki_v_per_m * dt * err
-                limit = vmax
-                self._wheel_integral_v[i] = min(limit, max(-limit, self._wheel_integral_v[i]))
+            if unclamped > hi:
+                clamped = hi
+                integrate = err < 0.0
+            elif unclamped < lo:
+                clamped = lo
+                integrate = err > 0.0
+            else:
+                clamped = unclamped
+                integrate = True
+            if integrate:
+                acc = integral[i] + ki_dt * err
+                integral[i] = vmax if acc > vmax else (-vmax if acc < -vmax else acc)
             out.append(clamped)
-            total_current += abs(clamped - emf) / p.motor_resistance_ohm
+            total_current += abs(clamped - emf) * inv_r
         self.motor_current_a = total_current
         return tuple(out)

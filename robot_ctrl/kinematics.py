@@ -75,7 +75,7 @@ class OmniKinematics:
     def wheel_speeds(self, vx_mps: float, vy_mps: float,
                      omega_rad_s: float) -> tuple[float, ...]:
         """Eq. 1: wheel surface speeds (m/s) for a body velocity."""
-        return tuple(a * vx_mps + b * vy_mps + r * omega_rad_s for a, b, r in self.D)
+        return tuple([a * vx_mps + b * vy_mps + r * omega_rad_s for a, b, r in self.D])
 
     def body_velocity(self, wheel_speeds_mps: Sequence[float]) -> tuple[float, float, float]:
         """Eq. 2: least-squares body velocity ``(vx, vy, ω)`` from wheel speeds."""

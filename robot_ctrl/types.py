@@ -12,6 +12,22 @@ from dataclasses import dataclass
 
 
 @dataclass(frozen=True, slots=True)
+class Pose2D:
+    """A pose in the world frame (SSL-Vision's: origin at the field centre).
+
+    Attributes:
+        x_m: position along the field length, m.
+        y_m: position along the field width, m.
+        theta_rad: heading (robot forward) counter-clockwise from +x, rad,
+            in [-π, π).
+    """
+
+    x_m: float
+    y_m: float
+    theta_rad: float
+
+
+@dataclass(frozen=True, slots=True)
 class SensorSample:
     """One control period's sensor readings.
 

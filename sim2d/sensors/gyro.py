@@ -132,7 +132,11 @@ class GyroModel:
     period. The same seed and inputs give bit-identical outputs.
     """
 
-    __slots__ = ("_bias_rw", "_constant_bias", "_n", "_params", "_rng", "_scale_error")
+    __slots__ = ("_bias_rw", "_block", "_block_next", "_constant_bias", "_n", "_params", "_rng",
+                 "_scale_error", "_scale_gain", "_step_std", "_white_std")
+
+    _BLOCK_SAMPLES = 256
+    """Noise is drawn this many samples at a time (one generator call, same statistics)."""
 
     def __init__(self, params: GyroParams, n_robots: int, rng: np.random.Generator) -> None:
         """Draw the per-robot constants.
@@ -154,6 +158,11 @@ class GyroModel:
             0.0, params.turn_on_bias_std_rad_s, n_robots
         )
         self._bias_rw: NDArray[np.float64] = np.zeros(n_robots)
+        self._scale_gain = 1.0 + self._scale_error
+        self._step_std = params.bias_step_std_rad_s
+        self._white_std = params.white_noise_std_rad_s
+        self._block: NDArray[np.float64] = np.zeros((0, 2, n_robots))
+        self._block_next = 0
 
     @property
     def params(self) -> GyroParams:
@@ -200,13 +209,17 @@ class GyroModel:
         if rate.shape != (self._n,):
             raise ValueError(f"true_rate_rad_s must have shape ({self._n},), got {rate.shape}")
         p = self._params
-        w = self._rng.standard_normal((2, self._n))
+        if self._block_next >= self._block.shape[0]:
+            self._block = self._rng.standard_normal((self._BLOCK_SAMPLES, 2, self._n))
+            self._block_next = 0
+        w = self._block[self._block_next]
+        self._block_next += 1
         # b_rw[k] = b_rw[k-1] + K·√T·w1
-        self._bias_rw += p.bias_step_std_rad_s * w[0]
+        self._bias_rw += self._step_std * w[0]
         # y = (1 + s)·ω + b + b_rw + (N/√T)·w2
-        measured = (1.0 + self._scale_error) * rate
+        measured = self._scale_gain * rate
         measured += self._constant_bias
         measured += self._bias_rw
-        measured += p.white_noise_std_rad_s * w[1]
+        measured += self._white_std * w[1]
         np.clip(measured, -p.saturation_rad_s, p.saturation_rad_s, out=measured)
         return measured

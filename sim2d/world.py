@@ -1,0 +1,755 @@
+"""The simulated world: field, robots running ``robot_ctrl`` in the loop, a ball, one clock.
+
+Scripting API (experiments, matches, users' own scenarios and tests)::
+
+    from robot_ctrl import MotionCommand
+    from sim2d import Field, World
+    world = World(field=Field.lab(), seed=1)
+    world.add_robot(team="blue", robot_id=0, x_m=-2.0, y_m=0.0, theta_rad=0.0,
+                    mode="fusion", perfect=False)
+    world.command("blue", 0, MotionCommand(vx_mps=0.0, vy_mps=0.05, heading_rad=0.0))
+    world.run_for(10.0)
+    pose = world.robot_truth("blue", 0)      # Pose2D, the physical truth
+    est = world.robot_estimate("blue", 0)    # heading the robot believes, rad
+
+One tick is 1/840 s. Every tick: periodic parts that are due run (each
+robot's controller every 6 ticks, after its sensors are sampled; the compass
+every 42; user callbacks at their own periods), then motors and wheel
+traction act on the chassis (:func:`sim2d.kernels.wheel_traction_step`),
+the ball feels the carpet, and pymunk integrates the bodies and resolves
+contacts. Every first contact of two bodies becomes an :class:`Event`.
+Event times are ``tick / 840``; nothing reads the wall clock, and the same
+seed gives the same run bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pymunk
+import pymunk.batch as pmb
+
+from robot_ctrl import (
+    ControllerConfig,
+    HeadingController,
+    MotionCommand,
+    Pose2D,
+    SensorSample,
+    wrap,
+)
+from robot_ctrl.estimators import MODES
+from robot_ctrl.runtime import ControlLoop
+from sim2d import kernels
+from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams, BallState
+from sim2d.clock import BASE_RATE_HZ, COMPASS_PERIOD_TICKS, CONTROL_PERIOD_TICKS, Periodic
+from sim2d.events import Event
+from sim2d.field import Field
+from sim2d.hardware import SimHardware, SimRadio
+from sim2d.robot import (
+    AsBuiltErrors,
+    RobotBuild,
+    SimRobotSpec,
+    chassis_outline,
+    drive_row,
+    wheel_geometry_rows,
+)
+from sim2d.sensors import (
+    CompassModel,
+    CompassParams,
+    EncoderBank,
+    EncoderParams,
+    GyroModel,
+    GyroParams,
+    counts_to_speed_mps,
+)
+
+DT_S = 1.0 / BASE_RATE_HZ
+TEAMS = ("blue", "yellow")
+_WALL_RADIUS_M = 0.005
+_COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
+
+
+@dataclass(frozen=True)
+class SensorSuite:
+    """Sensor models fitted to every robot of a world (parameters per kind).
+
+    Attributes:
+        gyro: MEMS yaw gyro.
+        compass: digital compass.
+        encoders: wheel encoders.
+    """
+
+    gyro: GyroParams = field(default_factory=GyroParams)
+    compass: CompassParams = field(default_factory=CompassParams)
+    encoders: EncoderParams = field(default_factory=EncoderParams)
+
+    @classmethod
+    def ideal(cls) -> SensorSuite:
+        """Noiseless, unbiased, undistorted sensors (encoders still quantise)."""
+        return cls(GyroParams.ideal(), CompassParams.ideal(), EncoderParams())
+
+
+@dataclass(frozen=True)
+class RobotLog:
+    """What one robot's controller saw and did, one row per control period (140 Hz).
+
+    Arrays of length k (rows) unless noted; world frame, SI units.
+
+    Attributes:
+        tick: base tick of the period.
+        t_s: ``tick / 840``.
+        x_m, y_m, theta_rad: true pose (theta wrapped).
+        theta_unwrapped_rad: true heading, continuous.
+        estimate_rad: heading the estimator reported.
+        wheel_speeds_mps: (k, w) encoder speeds as the controller received them.
+        gyro_rad_s: gyro reading.
+        compass_rad: compass reading, NaN between compass samples.
+        setpoints_mps: (k, w) wheel setpoints the controller computed.
+        voltages_v: (k, w) motor voltages it commanded.
+        current_a: total true motor current |I| summed over wheels.
+        command: (k, 3) the motion command in force (vx, vy, heading).
+        true_wheel_speeds_mps: (k, w) true wheel surface speeds r·ω_w.
+        true_body_velocity: (k, 3) true (vx, vy, ω) in the robot frame
+            (right, forward, counter-clockwise), for kinematic calibration.
+    """
+
+    tick: np.ndarray
+    t_s: np.ndarray
+    x_m: np.ndarray
+    y_m: np.ndarray
+    theta_rad: np.ndarray
+    theta_unwrapped_rad: np.ndarray
+    estimate_rad: np.ndarray
+    wheel_speeds_mps: np.ndarray
+    gyro_rad_s: np.ndarray
+    compass_rad: np.ndarray
+    setpoints_mps: np.ndarray
+    voltages_v: np.ndarray
+    current_a: np.ndarray
+    command: np.ndarray
+    true_wheel_speeds_mps: np.ndarray
+    true_body_velocity: np.ndarray
+
+
+class _Robot:
+    """One simulated robot's parts (internal)."""
+
+    def __init__(self, team: str, robot_id: int, index: int, body: pymunk.Body,
+                 shape: pymunk.Shape, spec: SimRobotSpec, build: RobotBuild,
+                 config: ControllerConfig, mode: str) -> None:
+        self.team = team
+        self.robot_id = robot_id
+        self.index = index
+        self.name = f"{team}/{robot_id}"
+        self.body = body
+        self.shape = shape
+        self.spec = spec
+        self.build = build
+        self.config = config
+        self.mode = mode
+        n = config.robot.wheel_count
+        self.controller = HeadingController(mode, config.robot, config.estimator,
+                                            dt_s=CONTROL_PERIOD_TICKS * DT_S, gains=config.gains)
+        self.controller.reset(wrap(body.angle))
+        self.hardware = SimHardware(n)
+        self.radio = SimRadio()
+        self.loop = ControlLoop(self.controller, self.hardware, self.radio,
+                                period_s=CONTROL_PERIOD_TICKS * DT_S)
+        self.kick_speed_mps = 0.0
+        self.dribbler_on = False
+
+
+class World:
+    """A field with robots, an optional ball, sensors, and one 840 Hz clock.
+
+    Args:
+        field: the geometry (``Field.lab()``, ``Field.division_b()``, ...).
+        seed: seeds every random part (builds, sensor noise); same seed, same run.
+        sensors: sensor models for all robots.
+        ball: ball parameters.
+        log: keep per-robot logs at the control rate (memory grows with time).
+    """
+
+    def __init__(self, field: Field, seed: int = 0, *, sensors: SensorSuite | None = None,
+                 ball: BallParams | None = None, log: bool = True) -> None:
+        if not isinstance(field, Field):
+            raise ValueError(f"field: must be a sim2d.Field, got {type(field).__name__}")
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed: must be an integer >= 0, got {seed!r}")
+        self.field = field
+        self.seed = int(seed)
+        self.sensor_suite = sensors if sensors is not None else SensorSuite()
+        self.ball_params = ball if ball is not None else BallParams()
+        self.log_enabled = log
+        ss = np.random.SeedSequence(self.seed)
+        self._ss_builds, self._ss_gyro, self._ss_compass = ss.spawn(3)
+        self.tick = 0
+        self._events: list[Event] = []
+        self._robots: list[_Robot] = []
+        self._by_key: dict[tuple[str, int], _Robot] = {}
+        self._periodic: list[tuple[Periodic, Callable[[World], None]]] = []
+        self._started = False
+        self._names: dict[int, str] = {}
+
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.collision_slop = 0.0005     # m; pymunk's default 0.1 is for pixels
+        space.iterations = 20
+        self.space = space
+        space.on_collision(post_solve=self._on_post_solve)
+        static = space.static_body
+        for k, ((x0, y0), (x1, y1)) in enumerate(field.wall_segments()):
+            mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+            if k < 4:
+                ref = (0.0, 0.0)
+            else:
+                ref = (math.copysign(field.half_length_m + 0.5 * field.goal_depth_m, mx), 0.0)
+            nx, ny = y1 - y0, -(x1 - x0)
+            norm = math.hypot(nx, ny)
+            nx, ny = nx / norm, ny / norm
+            if nx * (mx - ref[0]) + ny * (my - ref[1]) < 0:
+                nx, ny = -nx, -ny
+            off = (_WALL_RADIUS_M * nx, _WALL_RADIUS_M * ny)
+            seg = pymunk.Segment(static, (x0 + off[0], y0 + off[1]), (x1 + off[0], y1 + off[1]),
+                                 _WALL_RADIUS_M)
+            seg.elasticity = 1.0  # the other body's restitution decides (pymunk multiplies)
+            seg.friction = 0.3
+            space.add(seg)
+        self._names[static.id] = "wall"
+
+        self._ball_body: pymunk.Body | None = None
+        self._ball_spin = np.zeros((1, 2))
+        self._ball_vel = np.zeros((1, 2))
+
+    # ------------------------------------------------------------------ setup
+
+    def add_robot(self, team: str, robot_id: int, x_m: float, y_m: float, theta_rad: float,
+                  mode: str = "fusion", perfect: bool = False,
+                  config: ControllerConfig | None = None,
+                  spec: SimRobotSpec | None = None) -> None:
+        """Place a robot at rest; it runs ``robot_ctrl`` with estimator ``mode``.
+
+        Args:
+            team: "blue" or "yellow".
+            robot_id: 0–15 (the SSL pattern IDs), unique within the team.
+            x_m, y_m: position of the centre, world frame, m.
+            theta_rad: heading, rad.
+            mode: "encoder" | "fusion" | "kalman".
+            perfect: build exactly to the nominal geometry (no mechanical error).
+            config: the controller's configuration (nominal values it believes).
+            spec: the simulated robot's true chassis, drive and build errors.
+        """
+        if self._started:
+            raise ValueError("add_robot: robots must be added before the first step")
+        if team not in TEAMS:
+            raise ValueError(f"team: must be one of {TEAMS}, got {team!r}")
+        if isinstance(robot_id, bool) or not isinstance(robot_id, int) or not 0 <= robot_id <= 15:
+            raise ValueError(f"robot_id: must be an integer 0–15, got {robot_id!r}")
+        if (team, robot_id) in self._by_key:
+            raise ValueError(f"robot_id: {team} {robot_id} already exists")
+        if mode not in MODES:
+            raise ValueError(f"mode: must be one of {', '.join(MODES)}, got {mode!r}")
+        for name, value in (("x_m", x_m), ("y_m", y_m), ("theta_rad", theta_rad)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"{name}: must be finite, got {value!r}")
+        config = config if config is not None else ControllerConfig()
+        spec = spec if spec is not None else SimRobotSpec()
+        if perfect:
+            spec = SimRobotSpec(spec.chassis, spec.drive, AsBuiltErrors.none())
+        radius = spec.chassis.radius_m
+        if not self.field.contains(x_m, y_m, margin_m=radius):
+            raise ValueError(f"x_m, y_m: robot at ({x_m}, {y_m}) is not inside the walls")
+        for other in self._robots:
+            ox, oy = other.body.position
+            if math.hypot(ox - x_m, oy - y_m) < radius + other.spec.chassis.radius_m:
+                raise ValueError(f"x_m, y_m: robot overlaps {other.name}")
+        ball_xy = self._ball_body.position if self._ball_body is not None else None
+
+        build = RobotBuild.draw(config.robot, spec.errors,
+                                np.random.default_rng(self._ss_builds.spawn(1)[0]))
+        if build.wheel_count != config.robot.wheel_count:
+            raise ValueError("config: wheel count differs from the build")
+        chassis = spec.chassis
+        body = pymunk.Body(chassis.mass_kg, chassis.yaw_inertia_kgm2)
+        body.position = (float(x_m), float(y_m))
+        body.angle = float(theta_rad)
+        shape = pymunk.Poly(body, chassis_outline(chassis))
+        shape.elasticity = chassis.elasticity
+        shape.friction = chassis.friction
+        if ball_xy is not None and shape.point_query(ball_xy).distance < self.ball_params.radius_m:
+            raise ValueError("x_m, y_m: robot overlaps the ball")
+        self.space.add(body, shape)
+        robot = _Robot(team, robot_id, len(self._robots), body, shape, spec, build, config, mode)
+        self._robots.append(robot)
+        self._by_key[(team, robot_id)] = robot
+        self._names[body.id] = robot.name
+
+    def add_ball(self, x_m: float = 0.0, y_m: float = 0.0, vx_mps: float = 0.0,
+                 vy_mps: float = 0.0) -> None:
+        """Place the ball (one per world), rolling with the given velocity."""
+        if self._ball_body is not None:
+            raise ValueError("add_ball: the world already has a ball")
+        for name, value in (("x_m", x_m), ("y_m", y_m), ("vx_mps", vx_mps), ("vy_mps", vy_mps)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"{name}: must be finite, got {value!r}")
+        p = self.ball_params
+        if not self.field.contains(x_m, y_m, margin_m=p.radius_m):
+            raise ValueError(f"x_m, y_m: ball at ({x_m}, {y_m}) is not inside the walls")
+        for other in self._robots:
+            if other.shape.point_query((float(x_m), float(y_m))).distance < p.radius_m:
+                raise ValueError(f"x_m, y_m: ball overlaps {other.name}")
+        body = pymunk.Body(p.mass_kg, pymunk.moment_for_circle(p.mass_kg, 0.0, p.radius_m))
+        body.position = (float(x_m), float(y_m))
+        body.velocity = (float(vx_mps), float(vy_mps))
+        shape = pymunk.Circle(body, p.radius_m)
+        shape.elasticity = p.elasticity
+        shape.friction = 0.0
+        self.space.add(body, shape)
+        self._ball_body = body
+        self._ball_spin[0] = (vx_mps, vy_mps)
+        self._names[body.id] = "ball"
+        if self._started:
+            self._layout_bodies()
+
+    def add_periodic(self, period_ticks: int, callback: Callable[[World], None],
+                     offset_ticks: int = 0) -> None:
+        """Call ``callback(world)`` every ``period_ticks`` ticks (camera, strategy, scripts).
+
+        It runs at the start of a due tick, after the robots' controllers.
+        """
+        self._periodic.append((Periodic(period_ticks, offset_ticks), callback))
+
+    # -------------------------------------------------------------- commands
+
+    def _robot(self, team: str, robot_id: int) -> _Robot:
+        if team not in TEAMS:
+            raise ValueError(f"team: must be one of {TEAMS}, got {team!r}")
+        robot = self._by_key.get((team, robot_id))
+        if robot is None:
+            raise ValueError(f"robot_id: no {team} robot {robot_id!r}")
+        return robot
+
+    def command(self, team: str, robot_id: int, command: MotionCommand) -> None:
+        """Set the motion command the team AI keeps sending to a robot.
+
+        A non-finite command is rejected (ValueError) and changes nothing.
+        """
+        robot = self._robot(team, robot_id)
+        if not isinstance(command, MotionCommand):
+            raise ValueError(f"command: must be a MotionCommand, got {type(command).__name__}")
+        if not all(math.isfinite(v) for v in (command.vx_mps, command.vy_mps,
+                                              command.heading_rad)):
+            raise ValueError(f"command: must be finite, got {command}")
+        robot.radio.command = command
+
+    def set_radio_lost(self, team: str, robot_id: int, lost: bool) -> None:
+        """Cut (or restore) a robot's radio; its watchdog then stops it."""
+        self._robot(team, robot_id).radio.lost = bool(lost)
+
+    def kick(self, team: str, robot_id: int, speed_mps: float) -> None:
+        """Arm the kicker: a flat kick along the heading the next time the ball
+        is at the front (≤ 6.5 m/s; 0 disarms)."""
+        robot = self._robot(team, robot_id)
+        if not (math.isfinite(speed_mps) and speed_mps >= 0.0):
+            raise ValueError(f"speed_mps: must be finite and >= 0, got {speed_mps!r}")
+        robot.kick_speed_mps = min(float(speed_mps), MAX_BALL_SPEED_MPS)
+
+    def dribble(self, team: str, robot_id: int, on: bool) -> None:
+        """Switch the dribbler: while on, a ball at the front is held there."""
+        self._robot(team, robot_id).dribbler_on = bool(on)
+
+    # --------------------------------------------------------------- queries
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time, ``tick / 840`` s."""
+        return self.tick / BASE_RATE_HZ
+
+    @property
+    def events(self) -> tuple[Event, ...]:
+        """Collisions and kicks so far, in order."""
+        return tuple(self._events)
+
+    def robots(self) -> tuple[tuple[str, int], ...]:
+        """(team, robot_id) of every robot, in the order added."""
+        return tuple((r.team, r.robot_id) for r in self._robots)
+
+    def robot_truth(self, team: str, robot_id: int) -> Pose2D:
+        """The robot's physical pose (theta wrapped to [-π, π))."""
+        body = self._robot(team, robot_id).body
+        x, y = body.position
+        return Pose2D(float(x), float(y), wrap(float(body.angle)))
+
+    def robot_heading_unwrapped(self, team: str, robot_id: int) -> float:
+        """True heading without wrapping (a full turn adds 2π), rad."""
+        return float(self._robot(team, robot_id).body.angle)
+
+    def robot_velocity(self, team: str, robot_id: int) -> tuple[float, float, float]:
+        """True (vx, vy, ω) in the world frame, m/s and rad/s."""
+        body = self._robot(team, robot_id).body
+        vx, vy = body.velocity
+        return (float(vx), float(vy), float(body.angular_velocity))
+
+    def robot_estimate(self, team: str, robot_id: int) -> float:
+        """The heading the robot's estimator believes, rad."""
+        return self._robot(team, robot_id).controller.heading_rad
+
+    def robot_controller(self, team: str, robot_id: int) -> HeadingController:
+        """The robot's controller (for diagnostics: estimator counters, gains)."""
+        return self._robot(team, robot_id).controller
+
+    def robot_build(self, team: str, robot_id: int) -> RobotBuild:
+        """The robot's true (as-built) wheel geometry."""
+        return self._robot(team, robot_id).build
+
+    def robot_spec(self, team: str, robot_id: int) -> SimRobotSpec:
+        """The robot's chassis, drive and build-error parameters."""
+        return self._robot(team, robot_id).spec
+
+    def wheel_slip_mps(self, team: str, robot_id: int) -> tuple[float, ...]:
+        """Slip speed along each wheel's drive direction after the last tick, m/s."""
+        self._ensure_started()
+        return tuple(self._slip[self._robot(team, robot_id).index].tolist())
+
+    def ball_truth(self) -> BallState | None:
+        """The ball's physical state, or None when the world has no ball."""
+        b = self._ball_body
+        if b is None:
+            return None
+        x, y = b.position
+        vx, vy = b.velocity
+        slip = math.hypot(vx - self._ball_spin[0, 0], vy - self._ball_spin[0, 1])
+        return BallState(float(x), float(y), float(vx), float(vy), slip < 1e-9)
+
+    def robot_log(self, team: str, robot_id: int) -> RobotLog:
+        """The robot's control-rate log as arrays (empty when logging is off)."""
+        robot = self._robot(team, robot_id)
+        nw = robot.config.robot.wheel_count
+        if self._started and self._log_blocks:
+            a = np.stack([b[robot.index] for b in self._log_blocks])
+        else:
+            a = np.zeros((0, 6 + 5 * nw + 9))
+        c = 0
+
+        def take(width: int) -> np.ndarray:
+            nonlocal c
+            out = a[:, c] if width == 1 else a[:, c:c + width]
+            c += width
+            return out
+
+        tick = take(1).astype(np.int64)
+        x, y, th, thu, est = take(1), take(1), take(1), take(1), take(1)
+        wheels = take(nw)
+        gyro, compass = take(1), take(1)
+        setp, volt = take(nw), take(nw)
+        cur = take(1)
+        cmd = take(3)
+        true_wheels = take(nw)
+        true_body = take(3)
+        return RobotLog(tick, tick / BASE_RATE_HZ, x, y, th, thu, est, wheels, gyro, compass,
+                        setp, volt, cur, cmd, true_wheels, true_body)
+
+    # ---------------------------------------------------------- snapshotting
+
+    def snapshot(self) -> bytes:
+        """The complete state as bytes; :meth:`restore` gives an identical world back."""
+        return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
+
+    @staticmethod
+    def restore(snapshot: bytes) -> World:
+        """A world in exactly the state a :meth:`snapshot` captured."""
+        world = pickle.loads(snapshot)
+        if not isinstance(world, World):
+            raise ValueError("snapshot: not a World snapshot")
+        return world
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state.pop("_buf_get", None)
+        state.pop("_buf_set", None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if self._started:
+            self._buf_get = pmb.Buffer()
+            self._buf_set = pmb.Buffer()
+            self._layout_bodies()
+
+    # --------------------------------------------------------------- running
+
+    def run_for(self, seconds: float) -> None:
+        """Advance by ``seconds`` of simulated time (rounded to whole ticks)."""
+        if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds >= 0):
+            raise ValueError(f"seconds: must be finite and >= 0, got {seconds!r}")
+        self.step(round(seconds * BASE_RATE_HZ))
+
+    def run_until(self, tick: int) -> None:
+        """Advance until the clock reads ``tick``."""
+        self.step(max(0, int(tick) - self.tick))
+
+    def step(self, ticks: int = 1) -> None:
+        """Advance by ``ticks`` base ticks (1/840 s each)."""
+        if isinstance(ticks, bool) or not isinstance(ticks, (int, np.integer)) or ticks < 0:
+            raise ValueError(f"ticks: must be an integer >= 0, got {ticks!r}")
+        self._ensure_started()
+        for _ in range(int(ticks)):
+            self._tick_once()
+
+    def _ensure_started(self) -> None:
+        if self._started:
+            return
+        if not self._robots and self._ball_body is None:
+            raise ValueError("step: the world has no robots and no ball")
+        n = len(self._robots)
+        nw = max((r.config.robot.wheel_count for r in self._robots), default=4)
+        if any(r.config.robot.wheel_count != nw for r in self._robots):
+            raise ValueError("add_robot: all robots of a world need the same wheel count")
+        self._n = n
+        self._nw = nw
+        self._geom = np.zeros((n, nw, 7))
+        self._drive = np.zeros((n, 11))
+        for r in self._robots:
+            self._geom[r.index] = wheel_geometry_rows(r.build, r.spec.drive, r.spec.chassis)
+            self._drive[r.index] = drive_row(r.spec.chassis, r.spec.drive)
+        self._wheel = np.zeros((n, nw, 3))
+        self._voltage = np.zeros((n, nw))
+        self._slip = np.zeros((n, nw))
+        self._bodyv = np.zeros((n, 3))
+        self._angle = np.zeros(n)
+        self._angle_prev = np.array([r.body.angle for r in self._robots], dtype=np.float64)
+        self._nominal_radius = np.array([r.config.robot.wheel_radius_m for r in self._robots])
+        suite = self.sensor_suite
+        if n:
+            self._gyro = GyroModel(suite.gyro, n, np.random.default_rng(self._ss_gyro))
+            self._compass = CompassModel(suite.compass, n, np.random.default_rng(self._ss_compass))
+            self._encoders = EncoderBank(suite.encoders, n, nw)
+            self._encoders.reset(self._wheel[:, :, 1])
+            self._compass_offset = np.array([r.config.robot.compass_offset_rad
+                                             for r in self._robots])
+        self._log_width = 6 + 5 * nw + 9
+        self._log_blocks: list[np.ndarray] = []
+        self._log_pos = np.zeros((n, 2))
+        self._log_setp = np.zeros((n, nw))
+        self._log_misc = np.zeros((n, 4))
+        self._log_compass = np.zeros(n)
+        self._true_rate = np.zeros(n)
+        self._current = np.zeros(n)
+        if n:
+            self._speed_per_count = (counts_to_speed_mps(
+                np.ones((n, nw)), 1.0, self._encoders.counts_per_wheel_rev,
+                CONTROL_PERIOD_TICKS * DT_S) * self._nominal_radius[:, None])
+        self._buf_get = pmb.Buffer()
+        self._buf_set = pmb.Buffer()
+        self._layout_bodies()
+        self._started = True
+
+    def _layout_bodies(self) -> None:
+        """Map pymunk's batch order to our robots and the ball."""
+        flags = pmb.BodyFields.BODY_ID
+        buf = pmb.Buffer()
+        pmb.get_space_bodies(self.space, flags, buf)
+        ids = list(memoryview(buf.int_buf()).cast("P"))
+        self._batch_count = len(ids)
+        where = {bid: k for k, bid in enumerate(ids)}
+        self._robot_rows = np.array([where[r.body.id] for r in self._robots], dtype=np.int64)
+        self._ball_row = where[self._ball_body.id] if self._ball_body is not None else -1
+        self._get_flags = (pmb.BodyFields.ANGLE | pmb.BodyFields.VELOCITY
+                           | pmb.BodyFields.ANGULAR_VELOCITY)
+        layout = pmb.get_body_layout(self._get_flags)
+        self._stride = layout.float_stride
+        self._col_angle = layout[pmb.BodyFields.ANGLE][0]
+        self._col_vel = layout[pmb.BodyFields.VELOCITY][0]
+        self._col_w = layout[pmb.BodyFields.ANGULAR_VELOCITY][0]
+        self._set_flags = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+        set_layout = pmb.get_body_layout(self._set_flags)
+        self._set_stride = set_layout.float_stride
+        self._set_vel = set_layout[pmb.BodyFields.VELOCITY][0]
+        self._set_w = set_layout[pmb.BodyFields.ANGULAR_VELOCITY][0]
+        self._set_array = np.zeros((self._batch_count, self._set_stride))
+        self._direct = len(self._robots) + (self._ball_body is not None) <= 2
+
+    # --------------------------------------------------------------- one tick
+
+    def _tick_once(self) -> None:
+        k = self.tick
+        br = self._ball_row
+        if self._direct:
+            # Few bodies: attribute access is cheaper than a batch round trip.
+            data = None
+            for r in self._robots:
+                b = r.body
+                v = b.velocity
+                i = r.index
+                self._angle[i] = b.angle
+                self._bodyv[i, 0] = v.x
+                self._bodyv[i, 1] = v.y
+                self._bodyv[i, 2] = b.angular_velocity
+            if br >= 0:
+                v = self._ball_body.velocity  # type: ignore[union-attr]
+                self._ball_vel[0, 0] = v.x
+                self._ball_vel[0, 1] = v.y
+        else:
+            buf = self._buf_get
+            buf.clear()
+            pmb.get_space_bodies(self.space, self._get_flags, buf)
+            data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._stride)
+            if self._n:
+                kernels.gather_bodies(data, self._robot_rows, self._col_angle, self._col_vel,
+                                      self._col_w, self._angle, self._bodyv)
+            if br >= 0:
+                self._ball_vel[0, 0] = data[br, self._col_vel]
+                self._ball_vel[0, 1] = data[br, self._col_vel + 1]
+        if self._n and k % CONTROL_PERIOD_TICKS == 0:
+            self._run_controllers(k)
+        for periodic, callback in self._periodic:
+            if periodic.fires(k):
+                callback(self)
+        if self._n:
+            kernels.wheel_traction_step(self._bodyv, self._angle, self._wheel, self._geom,
+                                        self._drive, self._voltage, self._slip, DT_S)
+        if br >= 0:
+            if self._any_ball_actuator():
+                self._ball_interactions(k)
+            bp = self.ball_params
+            kernels.ball_friction_step(self._ball_vel, self._ball_spin, bp.mu_slide,
+                                       bp.roll_decel_mps2, DT_S)
+        if data is None:
+            for r in self._robots:
+                vx, vy, w = self._bodyv[r.index].tolist()
+                r.body.velocity = (vx, vy)
+                r.body.angular_velocity = w
+            if br >= 0:
+                bv = self._ball_vel[0].tolist()
+                self._ball_body.velocity = (bv[0], bv[1])  # type: ignore[union-attr]
+                self._ball_body.angular_velocity = 0.0  # type: ignore[union-attr]
+        else:
+            out = self._set_array
+            kernels.scatter_bodies(data, self._col_vel, self._col_w, self._robot_rows,
+                                   self._bodyv, br, self._ball_vel, out, self._set_vel,
+                                   self._set_w)
+            self._buf_set.set_float_buf(out)
+            pmb.set_space_bodies(self.space, self._set_flags, self._buf_set)
+        self.space.step(DT_S)
+        self.tick = k + 1
+
+    def _any_ball_actuator(self) -> bool:
+        return any(r.dribbler_on or r.kick_speed_mps > 0.0 for r in self._robots)
+
+    def _run_controllers(self, k: int) -> None:
+        """Sample every robot's sensors, run its controller, latch its voltages."""
+        period_s = CONTROL_PERIOD_TICKS * DT_S
+        counts = self._encoders.read(self._wheel[:, :, 1])
+        # v = Δn·2π·r_nominal / (counts per wheel turn · T)
+        speeds = counts * self._speed_per_count
+        true_rate, current = self._true_rate, self._current
+        kernels.control_inputs(self._angle, self._angle_prev, self._wheel, period_s, true_rate,
+                               current)
+        gyro = self._gyro.sample(true_rate)
+        compass_l = None
+        if k % COMPASS_PERIOD_TICKS == 0:
+            compass = self._compass.sample(self._angle, current) + self._compass_offset
+            compass_l = [wrap(c) for c in compass.tolist()]
+        now_s = k / BASE_RATE_HZ
+        speeds_l = speeds.tolist()
+        gyro_l = gyro.tolist()
+        logging = self.log_enabled
+        for r in self._robots:
+            i = r.index
+            c = compass_l[i] if compass_l is not None else None
+            r.hardware.sample = SensorSample(tuple(speeds_l[i]), gyro_l[i], c)
+            out = r.loop.step_once(now_s)
+            self._voltage[i] = out.voltages_v
+            if logging:
+                ctrl = r.controller
+                cmd = ctrl.command
+                self._log_pos[i] = r.body.position
+                self._log_setp[i] = out.speeds_mps
+                self._log_misc[i] = (ctrl.heading_rad, cmd.vx_mps, cmd.vy_mps, cmd.heading_rad)
+        if logging:
+            self._append_log(k, speeds, gyro, compass_l, current)
+
+    def _append_log(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
+                    compass: list[float] | None, current: np.ndarray) -> None:
+        """One control period's row for every robot (see :class:`RobotLog`)."""
+        block = np.empty((self._n, self._log_width))
+        if compass is None:
+            self._log_compass.fill(np.nan)
+        else:
+            self._log_compass[:] = compass
+        kernels.fill_log_block(block, k, self._log_pos, self._angle, self._log_misc, speeds,
+                               gyro, self._log_compass, self._log_setp, self._voltage, current,
+                               self._wheel, self._geom, self._bodyv)
+        self._log_blocks.append(block)
+
+    def _ball_interactions(self, k: int) -> None:
+        """Kickers and dribblers acting on the ball (velocity-level, momentum kept)."""
+        ball = self._ball_body
+        assert ball is not None
+        bx, by = ball.position
+        br = self.ball_params.radius_m
+        for r in self._robots:
+            if r.kick_speed_mps <= 0.0 and not r.dribbler_on:
+                continue
+            i = r.index
+            rx, ry = r.body.position
+            th = float(self._angle[i])
+            c, s = math.cos(th), math.sin(th)
+            fx, fy = bx - rx, by - ry
+            fwd = c * fx + s * fy
+            left = -s * fx + c * fy
+            front = r.spec.chassis.front_flat_m
+            in_zone = front <= fwd <= front + br + 0.02 and abs(left) <= 0.035
+            if not in_zone:
+                continue
+            vrx, vry, wr = self._bodyv[i]
+            if r.kick_speed_mps > 0.0:
+                before = self._ball_vel[0].copy()
+                self._ball_vel[0, 0] = vrx + r.kick_speed_mps * c
+                self._ball_vel[0, 1] = vry + r.kick_speed_mps * s
+                self._ball_spin[0] = 0.0  # a flat kick: the ball starts sliding
+                dp = self.ball_params.mass_kg * float(np.hypot(*(self._ball_vel[0] - before)))
+                self._events.append(Event(k, k / BASE_RATE_HZ, "kick", r.name, "ball", dp))
+                r.kick_speed_mps = 0.0
+            elif r.dribbler_on:
+                # Spring-damper to the dribbler point, 20 Hz natural frequency,
+                # critically damped, limited to 2 N (a dribbler bar's grip).
+                hold = front + br
+                px = rx + hold * c
+                py = ry + hold * s
+                pvx = vrx - wr * hold * s
+                pvy = vry + wr * hold * c
+                wn = 2.0 * math.pi * 20.0
+                m = self.ball_params.mass_kg
+                ax = wn * wn * (px - bx) + 2.0 * wn * (pvx - self._ball_vel[0, 0])
+                ay = wn * wn * (py - by) + 2.0 * wn * (pvy - self._ball_vel[0, 1])
+                amax = 2.0 / m
+                a = math.hypot(ax, ay)
+                if a > amax:
+                    ax, ay = ax * amax / a, ay * amax / a
+                self._ball_vel[0, 0] += ax * DT_S
+                self._ball_vel[0, 1] += ay * DT_S
+                self._ball_spin[0] = self._ball_vel[0]
+                mr = r.spec.chassis.mass_kg
+                self._bodyv[i, 0] -= m * ax * DT_S / mr
+                self._bodyv[i, 1] -= m * ay * DT_S / mr
+
+    def _on_post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        """Record the first contact of two bodies as an event (pymunk callback)."""
+        if not arbiter.is_first_contact:
+            return
+        impulse = arbiter.total_impulse.length
+        if impulse < _COLLISION_EVENT_MIN_IMPULSE_NS:
+            return
+        a, b = arbiter.shapes
+        na = self._names.get(a.body.id, "wall")
+        nb = self._names.get(b.body.id, "wall")
+        self._events.append(Event(self.tick, self.tick / BASE_RATE_HZ, "collision", na, nb,
+                                  float(impulse)))
+
+
+__all__ = ["DT_S", "TEAMS", "RobotLog", "SensorSuite", "World"]
