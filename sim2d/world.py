@@ -583,12 +583,9 @@ class World:
             data = None
             for r in self._robots:
                 b = r.body
-                v = b.velocity
-                i = r.index
-                self._angle[i] = b.angle
-                self._bodyv[i, 0] = v.x
-                self._bodyv[i, 1] = v.y
-                self._bodyv[i, 2] = b.angular_velocity
+                vx, vy = b.velocity
+                self._angle[r.index] = b.angle
+                self._bodyv[r.index] = (vx, vy, b.angular_velocity)
             if br >= 0:
                 v = self._ball_body.velocity  # type: ignore[union-attr]
                 self._ball_vel[0, 0] = v.x

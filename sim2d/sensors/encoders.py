@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["EncoderBank", "EncoderParams", "counts_to_speed_mps"]
@@ -54,6 +55,23 @@ class EncoderParams:
     def rad_per_count(self) -> float:
         """Wheel rotation of one count (rad): 2π / c."""
         return 2.0 * math.pi / self.counts_per_wheel_rev
+
+
+@njit(cache=True)
+def _read_counts(angle: np.ndarray, counts_per_rad: float, counts: np.ndarray,
+                 delta: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """``n = floor(φ·c/2π)``, ``Δn = n − n_prev``, in place; False (nothing changed) on
+    a non-finite angle."""
+    for i in range(angle.shape[0]):
+        for j in range(angle.shape[1]):
+            if not np.isfinite(angle[i, j]):
+                return False
+    for i in range(angle.shape[0]):
+        for j in range(angle.shape[1]):
+            n = np.int64(np.floor(angle[i, j] * counts_per_rad))
+            delta[i, j] = n - counts[i, j]
+            counts[i, j] = n
+    return True
 
 
 class EncoderBank:
@@ -122,9 +140,14 @@ class EncoderBank:
         Returns:
             ``Δn = n(φ) − n(φ_prev)`` (counts, int64), shape (n, wheels).
         """
-        counts = self._count(wheel_angle_rad)
-        delta = counts - self._counts
-        self._counts = counts
+        angle = np.asarray(wheel_angle_rad, dtype=np.float64)
+        if angle.shape != self._counts.shape:
+            raise ValueError(
+                f"wheel_angle_rad must have shape {self._counts.shape}, got {angle.shape}"
+            )
+        delta = np.empty_like(self._counts)
+        if not _read_counts(angle, self._counts_per_rad, self._counts, delta):
+            raise ValueError("wheel_angle_rad must be finite")
         return delta
 
 

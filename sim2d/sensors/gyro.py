@@ -21,6 +21,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from sim2d.clock import BASE_RATE_HZ, CONTROL_PERIOD_TICKS
@@ -123,6 +124,23 @@ class GyroParams:
         return math.sqrt(n2 / tau_s + k2 * tau_s / 3.0)
 
 
+@njit(cache=True)
+def _measure(rate: np.ndarray, scale_gain: np.ndarray, constant_bias: np.ndarray,
+             bias_rw: np.ndarray, noise: np.ndarray, step_std: float, white_std: float,
+             saturation: float) -> np.ndarray:  # pragma: no cover - compiled
+    """One sample for every robot (the module docstring's equations); advances ``bias_rw``."""
+    out = np.empty(rate.shape[0])
+    for i in range(rate.shape[0]):
+        bias_rw[i] += step_std * noise[0, i]
+        y = scale_gain[i] * rate[i] + constant_bias[i] + bias_rw[i] + white_std * noise[1, i]
+        if y > saturation:
+            y = saturation
+        elif y < -saturation:
+            y = -saturation
+        out[i] = y
+    return out
+
+
 class GyroModel:
     """A bank of yaw gyros, one per robot (see the module docstring for the model).
 
@@ -214,12 +232,6 @@ class GyroModel:
             self._block_next = 0
         w = self._block[self._block_next]
         self._block_next += 1
-        # b_rw[k] = b_rw[k-1] + K·√T·w1
-        self._bias_rw += self._step_std * w[0]
-        # y = (1 + s)·ω + b + b_rw + (N/√T)·w2
-        measured = self._scale_gain * rate
-        measured += self._constant_bias
-        measured += self._bias_rw
-        measured += self._white_std * w[1]
-        np.clip(measured, -p.saturation_rad_s, p.saturation_rad_s, out=measured)
-        return measured
+        # b_rw[k] = b_rw[k-1] + K·√T·w1;  y = clip((1 + s)·ω + b + b_rw + (N/√T)·w2)
+        return _measure(rate, self._scale_gain, self._constant_bias, self._bias_rw, w,
+                        self._step_std, self._white_std, float(p.saturation_rad_s))
