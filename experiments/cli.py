@@ -39,6 +39,30 @@ def _cmd_bench_sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sim_turn(args: argparse.Namespace) -> int:
+    from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG
+    from experiments.rotation import run_rotation_trial, summarise
+
+    if args.trials < 1:
+        print("--trials: must be >= 1", file=sys.stderr)
+        return 2
+    print("Rotate in place on the lab floor (as-built robots, simulator truth), "
+          f"{args.trials} trial(s) per cell, seeds from {args.seed}")
+    print(f"{'target':>7} {'mode':>8} {'mean err':>9} {'mean |err|':>10} {'std':>6}"
+          f"   paper: before  after")
+    for target in args.angles:
+        for mode in args.modes:
+            trials = [run_rotation_trial(target, mode, args.seed + k) for k in range(args.trials)]
+            s = summarise(trials)
+            before = TABLE1_BEFORE_DEG.get(int(target))
+            after = TABLE1_AFTER_DEG.get(int(target))
+            paper = (f"{before:14.2f} {after:6.2f}" if before is not None and after is not None
+                     else "")
+            print(f"{target:6.0f}° {mode:>8} {s.mean_error_deg:8.2f}° {s.mean_abs_error_deg:9.2f}° "
+                  f"{s.std_error_deg:5.2f}°  {paper}")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -81,6 +105,18 @@ def build_parser() -> argparse.ArgumentParser:
     sim = bench_sub.add_parser("sim", help="simulator real-time factors")
     sim.add_argument("--json", action="store_true", help="print JSON")
     sim.set_defaults(func=_cmd_bench_sim)
+
+    simp = sub.add_parser("sim", help="simulator scenarios")
+    sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")
+    turn = sim_sub.add_parser("turn", help="rotate in place and report the heading error "
+                              "per estimator (the paper's Table 1, from simulator truth)")
+    turn.add_argument("--angles", type=float, nargs="+", default=[90, 180, 270, 360],
+                      help="counter-clockwise turns, degrees")
+    turn.add_argument("--modes", nargs="+", default=["encoder", "fusion", "kalman"],
+                      choices=["encoder", "fusion", "kalman"])
+    turn.add_argument("--trials", type=int, default=3, help="trials per angle and mode")
+    turn.add_argument("--seed", type=int, default=0, help="seed of the first trial")
+    turn.set_defaults(func=_cmd_sim_turn)
 
     config = sub.add_parser("config", help="robot controller configuration (TOML)")
     config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")

@@ -10,8 +10,9 @@ wheel traction and slip (:mod:`sim2d.kernels`), the ball
 from sim2d.ball import BallParams, BallState
 from sim2d.events import Event
 from sim2d.field import Field
+from sim2d.log import RobotLog
 from sim2d.robot import AsBuiltErrors, ChassisParams, DriveParams, RobotBuild, SimRobotSpec
-from sim2d.world import RobotLog, SensorSuite, World
+from sim2d.world import SensorSuite, World
 
 __all__ = [
     "AsBuiltErrors",

@@ -44,11 +44,13 @@ from robot_ctrl import (
 from robot_ctrl.estimators import MODES
 from robot_ctrl.runtime import ControlLoop
 from sim2d import kernels
+from sim2d.actuators import actuate_ball
 from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams, BallState
 from sim2d.clock import BASE_RATE_HZ, COMPASS_PERIOD_TICKS, CONTROL_PERIOD_TICKS, Periodic
 from sim2d.events import Event
 from sim2d.field import Field
 from sim2d.hardware import SimHardware, SimRadio
+from sim2d.log import RobotLog, log_width
 from sim2d.robot import (
     AsBuiltErrors,
     RobotBuild,
@@ -91,48 +93,6 @@ class SensorSuite:
     def ideal(cls) -> SensorSuite:
         """Noiseless, unbiased, undistorted sensors (encoders still quantise)."""
         return cls(GyroParams.ideal(), CompassParams.ideal(), EncoderParams())
-
-
-@dataclass(frozen=True)
-class RobotLog:
-    """What one robot's controller saw and did, one row per control period (140 Hz).
-
-    Arrays of length k (rows) unless noted; world frame, SI units.
-
-    Attributes:
-        tick: base tick of the period.
-        t_s: ``tick / 840``.
-        x_m, y_m, theta_rad: true pose (theta wrapped).
-        theta_unwrapped_rad: true heading, continuous.
-        estimate_rad: heading the estimator reported.
-        wheel_speeds_mps: (k, w) encoder speeds as the controller received them.
-        gyro_rad_s: gyro reading.
-        compass_rad: compass reading, NaN between compass samples.
-        setpoints_mps: (k, w) wheel setpoints the controller computed.
-        voltages_v: (k, w) motor voltages it commanded.
-        current_a: total true motor current |I| summed over wheels.
-        command: (k, 3) the motion command in force (vx, vy, heading).
-        true_wheel_speeds_mps: (k, w) true wheel surface speeds r·ω_w.
-        true_body_velocity: (k, 3) true (vx, vy, ω) in the robot frame
-            (right, forward, counter-clockwise), for kinematic calibration.
-    """
-
-    tick: np.ndarray
-    t_s: np.ndarray
-    x_m: np.ndarray
-    y_m: np.ndarray
-    theta_rad: np.ndarray
-    theta_unwrapped_rad: np.ndarray
-    estimate_rad: np.ndarray
-    wheel_speeds_mps: np.ndarray
-    gyro_rad_s: np.ndarray
-    compass_rad: np.ndarray
-    setpoints_mps: np.ndarray
-    voltages_v: np.ndarray
-    current_a: np.ndarray
-    command: np.ndarray
-    true_wheel_speeds_mps: np.ndarray
-    true_body_velocity: np.ndarray
 
 
 class _Robot:
@@ -430,28 +390,10 @@ class World:
         robot = self._robot(team, robot_id)
         nw = robot.config.robot.wheel_count
         if self._started and self._log_blocks:
-            a = np.stack([b[robot.index] for b in self._log_blocks])
+            rows = np.stack([block[robot.index] for block in self._log_blocks])
         else:
-            a = np.zeros((0, 6 + 5 * nw + 9))
-        c = 0
-
-        def take(width: int) -> np.ndarray:
-            nonlocal c
-            out = a[:, c] if width == 1 else a[:, c:c + width]
-            c += width
-            return out
-
-        tick = take(1).astype(np.int64)
-        x, y, th, thu, est = take(1), take(1), take(1), take(1), take(1)
-        wheels = take(nw)
-        gyro, compass = take(1), take(1)
-        setp, volt = take(nw), take(nw)
-        cur = take(1)
-        cmd = take(3)
-        true_wheels = take(nw)
-        true_body = take(3)
-        return RobotLog(tick, tick / BASE_RATE_HZ, x, y, th, thu, est, wheels, gyro, compass,
-                        setp, volt, cur, cmd, true_wheels, true_body)
+            rows = np.zeros((0, log_width(nw)))
+        return RobotLog.from_rows(rows, nw)
 
     # ---------------------------------------------------------- snapshotting
 
@@ -531,7 +473,7 @@ class World:
             self._encoders.reset(self._wheel[:, :, 1])
             self._compass_offset = np.array([r.config.robot.compass_offset_rad
                                              for r in self._robots])
-        self._log_width = 6 + 5 * nw + 9
+        self._log_width = log_width(nw)
         self._log_blocks: list[np.ndarray] = []
         self._log_pos = np.zeros((n, 2))
         self._log_setp = np.zeros((n, nw))
@@ -684,56 +626,21 @@ class World:
         self._log_blocks.append(block)
 
     def _ball_interactions(self, k: int) -> None:
-        """Kickers and dribblers acting on the ball (velocity-level, momentum kept)."""
+        """Kickers and dribblers acting on the ball this tick."""
         ball = self._ball_body
         assert ball is not None
         bx, by = ball.position
-        br = self.ball_params.radius_m
         for r in self._robots:
             if r.kick_speed_mps <= 0.0 and not r.dribbler_on:
                 continue
-            i = r.index
             rx, ry = r.body.position
-            th = float(self._angle[i])
-            c, s = math.cos(th), math.sin(th)
-            fx, fy = bx - rx, by - ry
-            fwd = c * fx + s * fy
-            left = -s * fx + c * fy
-            front = r.spec.chassis.front_flat_m
-            in_zone = front <= fwd <= front + br + 0.02 and abs(left) <= 0.035
-            if not in_zone:
-                continue
-            vrx, vry, wr = self._bodyv[i]
-            if r.kick_speed_mps > 0.0:
-                before = self._ball_vel[0].copy()
-                self._ball_vel[0, 0] = vrx + r.kick_speed_mps * c
-                self._ball_vel[0, 1] = vry + r.kick_speed_mps * s
-                self._ball_spin[0] = 0.0  # a flat kick: the ball starts sliding
-                dp = self.ball_params.mass_kg * float(np.hypot(*(self._ball_vel[0] - before)))
-                self._events.append(Event(k, k / BASE_RATE_HZ, "kick", r.name, "ball", dp))
+            kicked = actuate_ball(r.spec.chassis, self.ball_params, (rx, ry),
+                                  float(self._angle[r.index]), self._bodyv[r.index], (bx, by),
+                                  self._ball_vel[0], self._ball_spin[0], r.kick_speed_mps,
+                                  r.dribbler_on, DT_S)
+            if kicked is not None:
+                self._events.append(Event(k, k / BASE_RATE_HZ, "kick", r.name, "ball", kicked))
                 r.kick_speed_mps = 0.0
-            elif r.dribbler_on:
-                # Spring-damper to the dribbler point, 20 Hz natural frequency,
-                # critically damped, limited to 2 N (a dribbler bar's grip).
-                hold = front + br
-                px = rx + hold * c
-                py = ry + hold * s
-                pvx = vrx - wr * hold * s
-                pvy = vry + wr * hold * c
-                wn = 2.0 * math.pi * 20.0
-                m = self.ball_params.mass_kg
-                ax = wn * wn * (px - bx) + 2.0 * wn * (pvx - self._ball_vel[0, 0])
-                ay = wn * wn * (py - by) + 2.0 * wn * (pvy - self._ball_vel[0, 1])
-                amax = 2.0 / m
-                a = math.hypot(ax, ay)
-                if a > amax:
-                    ax, ay = ax * amax / a, ay * amax / a
-                self._ball_vel[0, 0] += ax * DT_S
-                self._ball_vel[0, 1] += ay * DT_S
-                self._ball_spin[0] = self._ball_vel[0]
-                mr = r.spec.chassis.mass_kg
-                self._bodyv[i, 0] -= m * ax * DT_S / mr
-                self._bodyv[i, 1] -= m * ay * DT_S / mr
 
     def _on_post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         """Record the first contact of two bodies as an event (pymunk callback)."""
@@ -749,4 +656,4 @@ class World:
                                   float(impulse)))
 
 
-__all__ = ["DT_S", "TEAMS", "RobotLog", "SensorSuite", "World"]
+__all__ = ["DT_S", "TEAMS", "SensorSuite", "World"]

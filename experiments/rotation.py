@@ -1,0 +1,105 @@
+"""Experiment 1 (the paper's Table 1): rotate in place, measure the heading error.
+
+This module runs trials in the simulator and reads the result from simulator
+truth; measuring through the camera and vision builds on it.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from dataclasses import dataclass
+
+from robot_ctrl import MotionCommand
+from sim2d import Field, World
+
+SETTLE_RATE_RAD_S = 0.01
+SETTLE_HOLD_S = 0.25
+MAX_TURN_TIME_S = 10.0
+
+
+@dataclass(frozen=True)
+class RotationTrial:
+    """One rotation trial.
+
+    Attributes:
+        target_deg: commanded counter-clockwise turn, degrees.
+        mode: the robot's estimator.
+        seed: the trial's seed (robot build and sensor noise).
+        truth_error_deg: true turned angle minus target, degrees (like Table 1).
+        estimate_error_deg: the robot's belief minus the truth, degrees.
+        settle_time_s: when the robot had come to rest, s.
+    """
+
+    target_deg: float
+    mode: str
+    seed: int
+    truth_error_deg: float
+    estimate_error_deg: float
+    settle_time_s: float
+
+
+def turn_target_rad(start_rad: float, target_deg: float) -> float:
+    """The heading command for a counter-clockwise turn of ``target_deg`` from ``start_rad``.
+
+    Targets of 180° and more are beyond [-π, π) of a start at 0 and are
+    tracked on the controller's unwrapped heading, so a 360° turn turns once.
+    """
+    return start_rad + math.radians(target_deg)
+
+
+def settle(world: World, team: str, robot_id: int, max_s: float = MAX_TURN_TIME_S) -> float:
+    """Run until the robot's true yaw rate has stayed below ``SETTLE_RATE_RAD_S`` for
+    ``SETTLE_HOLD_S``; returns the time (s) at which that was reached."""
+    hold_ticks = round(SETTLE_HOLD_S * 840)
+    still = 0
+    end = world.tick + round(max_s * 840)
+    while world.tick < end:
+        world.step(6)
+        if abs(world.robot_velocity(team, robot_id)[2]) < SETTLE_RATE_RAD_S:
+            still += 6
+            if still >= hold_ticks:
+                break
+        else:
+            still = 0
+    return world.time_s
+
+
+def run_rotation_trial(target_deg: float, mode: str, seed: int) -> RotationTrial:
+    """Rotate an as-built robot in place on the lab floor and measure it from truth."""
+    world = World(Field.lab(), seed=seed)
+    world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode=mode)
+    start = world.robot_heading_unwrapped("blue", 0)
+    world.command("blue", 0, MotionCommand(0.0, 0.0, turn_target_rad(start, target_deg)))
+    world.run_for(0.5 + math.radians(target_deg) / world.robot_controller(
+        "blue", 0).params.max_yaw_rate_rad_s)
+    settle_time = settle(world, "blue", 0)
+    turned = world.robot_heading_unwrapped("blue", 0) - start
+    est_err = math.atan2(math.sin(world.robot_estimate("blue", 0)
+                                  - world.robot_truth("blue", 0).theta_rad),
+                         math.cos(world.robot_estimate("blue", 0)
+                                  - world.robot_truth("blue", 0).theta_rad))
+    return RotationTrial(float(target_deg), mode, seed, math.degrees(turned) - target_deg,
+                         math.degrees(est_err), settle_time)
+
+
+@dataclass(frozen=True)
+class RotationSummary:
+    """Trials of one target and mode, summarised (degrees)."""
+
+    target_deg: float
+    mode: str
+    trials: int
+    mean_error_deg: float
+    mean_abs_error_deg: float
+    std_error_deg: float
+
+
+def summarise(trials: list[RotationTrial]) -> RotationSummary:
+    """Mean signed error (Table 1's figure), mean |error| and sample std."""
+    if not trials:
+        raise ValueError("trials: empty")
+    errors = [t.truth_error_deg for t in trials]
+    return RotationSummary(trials[0].target_deg, trials[0].mode, len(errors),
+                           statistics.fmean(errors), statistics.fmean(abs(e) for e in errors),
+                           statistics.stdev(errors) if len(errors) > 1 else 0.0)

@@ -1,0 +1,38 @@
+import math
+
+import pytest
+
+from experiments.cli import main
+from experiments.rotation import RotationTrial, run_rotation_trial, summarise, turn_target_rad
+
+
+def test_turn_targets_go_counter_clockwise_on_unwrapped_headings():
+    assert turn_target_rad(0.0, 90) == pytest.approx(math.pi / 2)
+    assert turn_target_rad(0.0, 360) == pytest.approx(2 * math.pi)  # beyond [-π, π): unwrapped
+
+
+def test_encoder_over_rotates_fusion_does_not():
+    enc = run_rotation_trial(180, "encoder", seed=11)
+    fus = run_rotation_trial(180, "fusion", seed=11)
+    # As built, the robot turns ≈ 3.4 % more than its encoders report.
+    assert 2.5 < enc.truth_error_deg < 9.0
+    assert abs(fus.truth_error_deg) < 2.0
+    assert enc.settle_time_s < 6.0
+
+
+def test_summary_statistics():
+    trials = [RotationTrial(90, "encoder", k, e, 0.0, 2.0) for k, e in enumerate((1.0, 3.0, -2.0))]
+    s = summarise(trials)
+    assert (s.trials, s.mean_error_deg, s.mean_abs_error_deg) == (3, pytest.approx(2 / 3), 2.0)
+    assert s.std_error_deg == pytest.approx(2.5166, abs=1e-4)
+    with pytest.raises(ValueError):
+        summarise([])
+
+
+def test_cli_sim_turn(capsys):
+    assert main(["sim", "turn", "--angles", "90", "--modes", "encoder", "--trials", "1"]) == 0
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if "encoder" in line)
+    mean_err = float(row.split()[2].rstrip("°"))
+    assert 1.0 < mean_err < 5.0
+    assert main(["sim", "turn", "--trials", "0"]) == 2
