@@ -63,6 +63,21 @@ def _cmd_sim_turn(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sim_render(args: argparse.Namespace) -> int:
+    from experiments.scenes import render_scene
+
+    out = args.out or f"out/render-{args.scene}"
+    try:
+        result = render_scene(args.scene, out, seed=args.seed, seconds=args.seconds,
+                              mp4=not args.no_mp4)
+    except (ValueError, OSError) as exc:
+        print(f"smallsize sim render: {exc}", file=sys.stderr)
+        return 2
+    print(f"{result.frames} frames ({result.seconds:g} s at 60 fps) → {result.out_dir}/"
+          "{video.avi, video.mp4, calibration.yaml, truth.csv}")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -117,6 +132,17 @@ def build_parser() -> argparse.ArgumentParser:
     turn.add_argument("--trials", type=int, default=3, help="trials per angle and mode")
     turn.add_argument("--seed", type=int, default=0, help="seed of the first trial")
     turn.set_defaults(func=_cmd_sim_turn)
+    from experiments.scenes import SCENES
+
+    render = sim_sub.add_parser(
+        "render", help="render a scripted scene: video + calibration + truth",
+        description="Scenes: " + "; ".join(f"{s.name}: {s.description}" for s in SCENES.values()))
+    render.add_argument("scene", choices=sorted(SCENES))
+    render.add_argument("--out", help="output folder (default out/render-SCENE)")
+    render.add_argument("--seed", type=int, default=1)
+    render.add_argument("--seconds", type=float, default=None, help="length (scene default)")
+    render.add_argument("--no-mp4", action="store_true", help="skip the viewing copy")
+    render.set_defaults(func=_cmd_sim_render)
 
     config = sub.add_parser("config", help="robot controller configuration (TOML)")
     config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")

@@ -130,14 +130,23 @@ class CameraCalibration:
         ``distorted=False`` takes pixels of an image already undistorted with
         :meth:`undistort_maps` (same K, no distortion).
         """
+        return self.rays_to_plane(self.pixel_rays(pixels, distorted), z_m)
+
+    def pixel_rays(self, pixels: np.ndarray, distorted: bool = True) -> np.ndarray:
+        """World-frame directions (N, 3) of the viewing rays through pixels (N, 2):
+        ``d = Rᵀ·(x, y, 1)`` with (x, y) the undistorted normalised coordinates."""
         px = np.asarray(pixels, dtype=np.float64).reshape(-1, 1, 2)
         if px.shape[0] == 0:
-            return np.zeros((0, 2))
+            return np.zeros((0, 3))
         dist = self.dist if distorted else np.zeros(5)
         normalised = cv2.undistortPoints(px, self.K, dist, None, None, None,
                                          _UNDISTORT_CRITERIA).reshape(-1, 2)
         rays_c = np.column_stack([normalised, np.ones(len(normalised))])
-        rays_w = rays_c @ self.rotation  # (Rᵀ·d)ᵀ = dᵀ·R
+        return rays_c @ self.rotation  # (Rᵀ·d)ᵀ = dᵀ·R
+
+    def rays_to_plane(self, rays_w: np.ndarray, z_m: float) -> np.ndarray:
+        """Where rays from the camera centre (see :meth:`pixel_rays`) meet ``z = z_m``:
+        ``X = C + d·(z − C_z)/d_z``, world (x, y), m."""
         center = self.camera_center_m
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = (z_m - center[2]) / rays_w[:, 2]

@@ -1,0 +1,124 @@
+"""Scripted scenes for `smallsize sim render`: a world, a camera, a script of commands."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from robot_ctrl import MotionCommand
+from sim2d import Field, World
+from sim2d.camera import CameraParams, CameraRecorder
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A named scripted scene.
+
+    Attributes:
+        name: what the CLI calls it.
+        description: one line for ``--help``.
+        seconds: default length, s.
+        build: sets up a world (robots, ball, commands) for a seed; may
+            register periodic scripts on it.
+    """
+
+    name: str
+    description: str
+    seconds: float
+    build: Callable[[int], World]
+
+
+def _demo(seed: int) -> World:
+    w = World(Field.lab(), seed=seed)
+    w.add_robot("blue", 0, -1.5, -0.6, 0.0)
+    w.add_robot("blue", 3, -0.5, 0.8, math.pi / 2)
+    w.add_robot("yellow", 1, 1.0, -0.5, math.pi)
+    w.add_robot("yellow", 7, 1.6, 0.9, -math.pi / 2)
+    w.add_ball(0.0, 0.0, 0.8, 0.4)
+    w.command("blue", 0, MotionCommand(0.0, 0.4, 0.0))
+    w.command("blue", 3, MotionCommand(0.3, 0.0, math.pi / 2 + 2 * math.pi))
+    w.command("yellow", 1, MotionCommand(0.2, 0.3, -math.pi / 2))
+    w.command("yellow", 7, MotionCommand(0.0, 0.0, math.pi / 2))
+    return w
+
+
+def _corners(seed: int) -> World:
+    """Robots near every corner and edge of the lab floor, turning slowly."""
+    w = World(Field.lab(), seed=seed)
+    spots = [(-2.3, -1.3), (2.3, -1.3), (-2.3, 1.3), (2.3, 1.3), (0.0, 1.3), (0.0, -1.3),
+             (-2.3, 0.0), (2.3, 0.0), (0.0, 0.0)]
+    for k, (x, y) in enumerate(spots):
+        team = "blue" if k % 2 == 0 else "yellow"
+        w.add_robot(team, k, x, y, 0.7 * k)
+        w.command(team, k, MotionCommand(0.0, 0.0, 0.7 * k + 2 * math.pi))
+    return w
+
+
+def _sixteen(seed: int) -> World:
+    """All sixteen IDs of the blue team in a grid, each turning."""
+    w = World(Field.lab(), seed=seed)
+    for k in range(16):
+        x, y = -1.95 + 1.3 * (k % 4), -1.05 + 0.7 * (k // 4)
+        w.add_robot("blue", k, x, y, 0.4 * k)
+        w.command("blue", k, MotionCommand(0.0, 0.0, 0.4 * k + 2 * math.pi))
+    return w
+
+
+def _rotation(seed: int) -> World:
+    w = World(Field.lab(), seed=seed)
+    w.add_robot("blue", 0, 0.0, 0.0, 0.0, mode="fusion")
+    w.command("blue", 0, MotionCommand(0.0, 0.0, 2 * math.pi))
+    return w
+
+
+def _straight(seed: int) -> World:
+    w = World(Field.lab(), seed=seed)
+    w.add_robot("blue", 0, -2.0, 0.0, 0.0, mode="fusion")
+    w.command("blue", 0, MotionCommand(0.0, 0.05, 0.0))
+    return w
+
+
+def _empty(seed: int) -> World:
+    return World(Field.lab(), seed=seed)
+
+
+SCENES: dict[str, Scene] = {s.name: s for s in (
+    Scene("demo", "four robots moving and turning, a rolling ball", 4.0, _demo),
+    Scene("corners", "nine robots at the corners, edges and centre, turning once", 4.0, _corners),
+    Scene("sixteen", "all sixteen pattern IDs, each turning once", 4.0, _sixteen),
+    Scene("rotation", "one robot turning 360° in place (Experiment 1)", 4.0, _rotation),
+    Scene("straight", "one robot driving forward at 0.05 m/s (Experiment 2)", 10.0, _straight),
+    Scene("empty", "the empty lab floor", 1.0, _empty),
+)}
+
+
+@dataclass(frozen=True)
+class RenderResult:
+    """What :func:`render_scene` wrote."""
+
+    out_dir: Path
+    frames: int
+    seconds: float
+
+
+def render_scene(name: str, out_dir: str | Path, seed: int = 1, seconds: float | None = None,
+                 camera: CameraParams | None = None, mp4: bool = True) -> RenderResult:
+    """Run a scene with the camera recording: video.avi, video.mp4, calibration.yaml, truth.csv."""
+    scene = SCENES.get(name)
+    if scene is None:
+        raise ValueError(f"scene: unknown {name!r}; choose from {', '.join(SCENES)}")
+    length = scene.seconds if seconds is None else seconds
+    if not (math.isfinite(length) and length > 0):
+        raise ValueError(f"seconds: must be > 0, got {length!r}")
+    world = scene.build(seed)
+    recorder = CameraRecorder(world, camera, out_dir=out_dir, seed=seed, mp4=mp4)
+    if not world.robots():
+        # Nothing to simulate: the camera still looks at the floor.
+        for _ in range(round(length * recorder.params.fps)):
+            recorder.capture(world)
+    else:
+        world.run_for(length)
+    recorder.close()
+    return RenderResult(Path(out_dir), recorder.frames, length)
