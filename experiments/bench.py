@@ -106,3 +106,30 @@ def bench_sim(sim_s: float = 5.0, repeats: int = 5) -> SimBench:
     Division B, sensors and controllers running."""
     return SimBench(rtf_single=_rtf(_single_robot_world, sim_s, repeats),
                     rtf_12_robots=_rtf(_twelve_robot_world, sim_s, repeats))
+
+
+def benchmark_scene() -> tuple[object, list, list]:
+    """The benchmark scene of the camera and vision benchmarks: the default lab camera,
+    twelve robots (both teams, IDs 0–5, scattered, all headings) and a ball."""
+    from sim2d import Field
+    from sim2d.camera import BallView, CameraParams, FrameRenderer, RobotView
+
+    params = CameraParams()
+    renderer = FrameRenderer(params.calibration(), Field.lab(), seed=3)
+    robots = [RobotView("blue" if k < 6 else "yellow", k % 6, -2.0 + 0.8 * (k % 6),
+                        -0.9 + 1.8 * (k // 6) + 0.2 * math.sin(k), 0.9 * k) for k in range(12)]
+    balls = [BallView(0.35, -0.1)]
+    return renderer, robots, balls
+
+
+def bench_render(frames: int = 200, repeats: int = 5) -> float:
+    """Frames per second of the camera renderer: 12 robots and a ball at 780 × 580."""
+    renderer, robots, balls = benchmark_scene()
+    renderer.render(robots, balls)  # compile and warm caches
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(frames):
+            renderer.render(robots, balls)
+        rates.append(frames / (time.perf_counter() - t0))
+    return statistics.median(rates)

@@ -78,6 +78,17 @@ def _cmd_sim_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_render(args: argparse.Namespace) -> int:
+    from experiments.bench import bench_render
+
+    fps = bench_render()
+    if args.json:
+        print(json.dumps({"fps_render": round(fps, 1)}))
+    else:
+        print(f"camera renderer, 12 robots + ball at 780 × 580: {fps:.0f} frames/s")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -120,6 +131,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim = bench_sub.add_parser("sim", help="simulator real-time factors")
     sim.add_argument("--json", action="store_true", help="print JSON")
     sim.set_defaults(func=_cmd_bench_sim)
+    rend = bench_sub.add_parser("render", help="camera renderer frames per second")
+    rend.add_argument("--json", action="store_true", help="print JSON")
+    rend.set_defaults(func=_cmd_bench_render)
 
     simp = sub.add_parser("sim", help="simulator scenarios")
     sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")

@@ -48,7 +48,7 @@ class HeadingEstimator:
     the counters and the checks that keep bad readings out of the state.
     """
 
-    def __init__(self, wheel_count: int, gyro_range_rad_s: float,
+    def __init__(self, wheel_count: int, gyro_range_rad_s: float = math.inf,
                  wheel_speed_limit_mps: float = 10.0) -> None:
         self._wheel_count = wheel_count
         self._wheel_limit = wheel_speed_limit_mps
@@ -61,6 +61,11 @@ class HeadingEstimator:
         self.gated_compass = 0
         self.heading_rad = 0.0
         self.rate_rad_s = 0.0
+
+    @property
+    def wheel_count(self) -> int:
+        """Number of wheels the estimator expects readings from."""
+        return self._wheel_count
 
     def reset(self, heading_rad: float) -> None:  # pragma: no cover - abstract
         raise NotImplementedError

@@ -98,7 +98,9 @@ class ComplementaryHeading(HeadingEstimator):
 
     def __init__(self, rate: GyroEncoderFusion, gain_per_s: float, dt_s: float,
                  hold_max_s: float = 0.15) -> None:
-        super().__init__(rate._wheel_count, rate._gyro_limit / 0.99, rate._wheel_limit)
+        # Gyro and encoder readings are checked (and counted) by the rate source;
+        # this filter checks only the compass.
+        super().__init__(rate.wheel_count)
         self._rate = rate
         self._k = gain_per_s
         self._dt = dt_s
