@@ -63,6 +63,7 @@ class HeadingController:
                                g.heading_derivative_tau_s, g.heading_integral_band_rad)
         n = params.wheel_count
         self._wheel_integral_v = [0.0] * n
+        self._voltage_buffer = [0.0] * n  # reused every step; the output is a tuple copy
         self._kv = params.volts_per_mps
         self._current_window_v = params.motor_current_limit_a * params.motor_resistance_ohm
         self._ff_v_per_mps = self.gains.wheel_feedforward * self._kv
@@ -162,7 +163,7 @@ class HeadingController:
         inv_r = self._inv_resistance
         integral = self._wheel_integral_v
         usable = usable_wheel_speeds(measured, len(setpoints), self._wheel_limit_mps)
-        out = []
+        out = self._voltage_buffer
         total_current = 0.0
         for i, sp in enumerate(setpoints):
             if usable:
@@ -193,7 +194,7 @@ class HeadingController:
             if integrate:
                 acc = integral[i] + ki_dt * err
                 integral[i] = vmax if acc > vmax else (-vmax if acc < -vmax else acc)
-            out.append(clamped)
+            out[i] = clamped
             total_current += abs(clamped - emf) * inv_r
         self.motor_current_a = total_current
         return tuple(out)
