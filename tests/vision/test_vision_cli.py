@@ -1,0 +1,316 @@
+"""`smallsize vision ...`: exit codes and messages, and small end-to-end runs."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import types
+from typing import ClassVar
+
+import cv2
+import numpy as np
+import pytest
+
+from tests.vision.boards import board_to_camera_pose, camera_rays, render_board
+from vision.calibration import CameraCalibration
+from vision.cli import register
+from vision.io import POSE_COLUMNS, TruthRow, read_poses_csv, write_truth_csv
+from vision.pattern import ID_TABLE
+from vision.types import FrameDetections, RobotDetection
+
+CAMERA = CameraCalibration.looking_down(
+    780, 580, 560.0, (0.0, 0.0, 4.0), dist_coeffs=(-0.22, 0.06, 0.0005, -0.0003, 0.0),
+    principal_offset_px=(3.0, -2.0))
+
+
+@pytest.fixture
+def parser(monkeypatch):
+    """A top-level parser with the vision group (a stub ``detect`` if its module is absent)."""
+    try:
+        import vision.cli_detect  # noqa: F401
+    except ModuleNotFoundError as exc:
+        if exc.name != "vision.cli_detect":
+            raise
+        stub = types.ModuleType("vision.cli_detect")
+        stub.add_detect_parser = lambda sub: sub.add_parser("detect")  # type: ignore[attr-defined]
+        monkeypatch.setitem(sys.modules, "vision.cli_detect", stub)
+    top = argparse.ArgumentParser(prog="smallsize")
+    register(top.add_subparsers(dest="command"))
+    return top
+
+
+def run(parser, capsys, *argv):
+    args = parser.parse_args(["vision", *map(str, argv)])
+    code = args.func(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def write_video(path, frames, fps=60.0):
+    h, w = frames[0].shape[:2]
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"FFV1"), fps, (w, h))
+    assert writer.isOpened()
+    for f in frames:
+        writer.write(f)
+    writer.release()
+    return path
+
+
+def test_group_has_its_subcommands(parser):
+    vision = next(a for a in parser._subparsers._group_actions[0].choices.values()
+                  if a.prog.endswith("vision"))
+    sub = vision._subparsers._group_actions[0].choices
+    assert {"calibrate", "detect", "track", "evaluate"} <= set(sub)
+    help_text = sub["calibrate"].format_help()
+    for flag in ("--board", "--square-m", "--field-points", "--image-for-extrinsics", "--out"):
+        assert flag in help_text
+    for flag in ("--calib", "--out", "--robot-height", "--colors", "--undistort"):
+        assert flag in sub["track"].format_help()
+
+
+# ---------------------------------------------------------------------- track
+
+
+def test_track_missing_video_names_the_file(parser, capsys, tmp_path):
+    calib = tmp_path / "calib.yaml"
+    CAMERA.save(calib)
+    code, _, err = run(parser, capsys, "track", tmp_path / "nope.avi", "--calib", calib,
+                         "--out", tmp_path / "poses.csv")
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and "nope.avi" in err
+
+
+def test_track_unreadable_video_names_the_file(parser, capsys, tmp_path):
+    calib = tmp_path / "calib.yaml"
+    CAMERA.save(calib)
+    junk = tmp_path / "junk.avi"
+    junk.write_bytes(b"\x00garbage" * 100)
+    code, _, err = run(parser, capsys, "track", junk, "--calib", calib, "--out",
+                       tmp_path / "p.csv")
+    assert code == 2 and "junk.avi" in err and len(err.strip().splitlines()) == 1
+
+
+def test_track_calibration_missing_key_is_named(parser, capsys, tmp_path):
+    video = write_video(tmp_path / "v.avi", [np.zeros((580, 780, 3), np.uint8)] * 2)
+    calib = tmp_path / "calib.yaml"
+    CAMERA.save(calib)
+    text = calib.read_text()
+    start = text.index("tvec:")
+    calib.write_text(text[:start])  # tvec was written last
+    code, _, err = run(parser, capsys, "track", video, "--calib", calib, "--out",
+                       tmp_path / "p.csv")
+    assert code == 2 and "'tvec'" in err and len(err.strip().splitlines()) == 1
+    code, _, err = run(parser, capsys, "track", video, "--calib", tmp_path / "none.yaml",
+                       "--out", tmp_path / "p.csv")
+    assert code == 2 and "none.yaml" in err
+
+
+def test_track_video_of_another_size_names_both_sizes(parser, capsys, tmp_path):
+    video = write_video(tmp_path / "small.avi", [np.zeros((240, 320, 3), np.uint8)] * 2)
+    calib = tmp_path / "calib.yaml"
+    CAMERA.save(calib)
+    code, _, err = run(parser, capsys, "track", video, "--calib", calib, "--out",
+                       tmp_path / "p.csv")
+    assert code == 2 and "320×240" in err and "780×580" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+class _StubPipeline:
+    """Stands in for VisionPipeline: one blue robot 3 whose x is the frame's mean level / 100."""
+
+    instances: ClassVar[list[_StubPipeline]] = []
+
+    def __init__(self, calibration, profile=None, robot_height_m=0.14, undistort="points"):
+        self.args = (calibration, profile, robot_height_m, undistort)
+        _StubPipeline.instances.append(self)
+
+    def process(self, frame_bgr, frame_index=0, t_s=0.0):
+        x = float(frame_bgr.mean()) / 100.0
+        robot = RobotDetection("blue", 3, 10.0, 20.0, ID_TABLE[3], 0.9, x, -0.5, 0.25)
+        return FrameDetections(frame_index, t_s, (robot,), (), ())
+
+
+def test_track_plumbing_with_a_stub_pipeline(parser, capsys, tmp_path, monkeypatch):
+    """Frames → pipeline → tracker → CSV and summary, whatever the detector does."""
+    stub = types.ModuleType("vision.pipeline")
+    stub.VisionPipeline = _StubPipeline  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "vision.pipeline", stub)
+    frames = [np.full((580, 780, 3), 10 * k, np.uint8) for k in range(6)]
+    video = write_video(tmp_path / "v.avi", frames, fps=30.0)
+    calib = tmp_path / "calib.yaml"
+    CAMERA.save(calib)
+    poses_path = tmp_path / "poses.csv"
+    code, out, err = run(parser, capsys, "track", video, "--calib", calib, "--out", poses_path,
+                         "--robot-height", "0.1", "--undistort", "frame")
+    assert code == 0, err
+    _, profile, height, undistort = _StubPipeline.instances[-1].args
+    assert (profile, height, undistort) == (None, 0.1, "frame")
+    poses = read_poses_csv(poses_path)
+    assert [p.frame for p in poses] == list(range(6))
+    assert [p.t_s for p in poses] == pytest.approx([k / 30.0 for k in range(6)], abs=1e-6)
+    assert poses[0].x_m == pytest.approx(0.0, abs=1e-6)
+    assert poses[-1].x_m == pytest.approx(0.5, abs=0.01)   # the tracker follows 3 m/s
+    assert all(p.confidence == pytest.approx(0.9) for p in poses)
+    assert "6 frames tracked, 0 skipped, 30 fps" in out
+    assert "robots per frame: 1.00 (min 1, max 1); 6 rows" in out
+
+
+def _sim_camera():
+    pytest.importorskip("vision.pipeline", reason="VisionPipeline not written yet")
+    camera = pytest.importorskip("sim2d.camera", reason="the simulated camera is not there")
+    from sim2d import Field
+
+    return camera, Field
+
+
+def test_track_and_evaluate_a_tiny_synthetic_video(parser, capsys, tmp_path):
+    camera, field = _sim_camera()
+    calib = CAMERA
+    renderer = camera.FrameRenderer(calib, field.lab(), seed=3)
+    frames, truth = [], []
+    for k in range(12):
+        t = k / 60.0
+        robots = [camera.RobotView("blue", 3, -1.0 + 0.6 * t, 0.4, 0.3 + 2.0 * t),
+                  camera.RobotView("yellow", 10, 1.2, -0.5 - 0.9 * t, -2.9 - 3.0 * t)]
+        frames.append(renderer.render(robots))
+        truth += [TruthRow(k, t, r.team, r.robot_id, r.x_m, r.y_m,
+                           math.remainder(r.theta_rad, 2 * math.pi)) for r in robots]
+    video = write_video(tmp_path / "run.avi", frames)
+    calib_path = tmp_path / "calib.yaml"
+    calib.save(calib_path)
+    truth_path = tmp_path / "truth.csv"
+    write_truth_csv(truth_path, truth)
+    poses_path = tmp_path / "poses.csv"
+
+    code, out, err = run(parser, capsys, "track", video, "--calib", calib_path, "--out",
+                         poses_path)
+    assert code == 0, err
+    assert "12 frames" in out and "0 skipped" in out and "frames/s" in out
+    poses = read_poses_csv(poses_path)
+    assert len(poses) == 24
+    assert {(p.team, p.robot_id) for p in poses} == {("blue", 3), ("yellow", 10)}
+
+    code, out, err = run(parser, capsys, "evaluate", poses_path, "--truth", truth_path)
+    assert code == 0, err
+    overall = next(line for line in out.splitlines() if line.startswith("overall")).split()
+    assert overall[1:4] == ["24", "24", "100.0"]
+    assert float(overall[4]) < 5.0    # position RMS, mm
+    assert float(overall[6]) < 2.0    # heading RMS, deg
+
+
+def test_track_empty_field_writes_only_the_header(parser, capsys, tmp_path):
+    camera, field = _sim_camera()
+    renderer = camera.FrameRenderer(CAMERA, field.lab(), seed=5)
+    video = write_video(tmp_path / "empty.avi", [renderer.render([]) for _ in range(3)])
+    calib_path = tmp_path / "calib.yaml"
+    CAMERA.save(calib_path)
+    poses_path = tmp_path / "poses.csv"
+    code, out, err = run(parser, capsys, "track", video, "--calib", calib_path, "--out",
+                         poses_path, "--undistort", "frame")
+    assert code == 0, err
+    assert poses_path.read_text() == ",".join(POSE_COLUMNS) + "\n"
+    assert "3 frames" in out
+
+
+# ------------------------------------------------------------------- evaluate
+
+
+def test_evaluate_missing_files_and_bad_header(parser, capsys, tmp_path):
+    poses = tmp_path / "poses.csv"
+    poses.write_text(",".join(POSE_COLUMNS) + "\n")
+    code, _, err = run(parser, capsys, "evaluate", poses, "--truth", tmp_path / "t.csv")
+    assert code == 2 and "t.csv" in err
+    truth = tmp_path / "truth.csv"
+    truth.write_text("frame,t_s,team,robot_id,x_m,y_m\n")
+    code, _, err = run(parser, capsys, "evaluate", poses, "--truth", truth)
+    assert code == 2 and "truth.csv" in err and "'theta_rad'" in err
+
+
+# ------------------------------------------------------------------ calibrate
+
+
+@pytest.fixture(scope="module")
+def board_images(tmp_path_factory):
+    """Six checkerboard views through CAMERA, and a field-points CSV."""
+    out = tmp_path_factory.mktemp("boards")
+    rays = camera_rays(CAMERA, 2)
+    rng = np.random.default_rng(8)
+    poses = [(0.55, 0.0, 0.0, 0.0, (0.0, 0.0)), (0.5, 0.2, -0.2, 1.57, (0.0, 0.0))]
+    poses += [(0.6, 0.45 * sy, -0.45 * sx, 0.15 * sx * sy, (0.2 * sx, 0.14 * sy))
+              for sx in (-1, 1) for sy in (-1, 1)]
+    paths = []
+    for i, (d, roll, pitch, yaw, offset) in enumerate(poses):
+        rvec, tvec = board_to_camera_pose(d, roll, pitch, yaw, offset, (9, 6), 0.03)
+        path = out / f"board{i}.png"
+        cv2.imwrite(str(path), render_board(CAMERA, rays, 2, (9, 6), 0.03, rvec, tvec, rng))
+        paths.append(path)
+    world = np.array([[-2.0, -1.2, 0.0], [2.2, -1.3, 0.0], [2.1, 1.25, 0.0],
+                      [-2.2, 1.3, 0.0], [0.0, 0.0, 0.0], [1.0, 0.5, 0.0]])
+    pixels = CAMERA.project(world)
+    points = out / "field.csv"
+    points.write_text("x_m,y_m,z_m,pixel_x,pixel_y\n" + "".join(
+        f"{x},{y},{z},{u:.4f},{v:.4f}\n" for (x, y, z), (u, v) in zip(world, pixels, strict=True)))
+    # A 9×6 board of 12 cm squares lying on the floor, first inner corner at
+    # (-0.5, -0.3), rows along 30°.
+    yaw = math.radians(30.0)
+    c, s = math.cos(yaw), math.sin(yaw)
+    rotation = CAMERA.rotation @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    translation = CAMERA.rotation @ np.array([-0.5, -0.3, 0.0]) + CAMERA.translation
+    on_field = out / "on_field.png"
+    cv2.imwrite(str(on_field), render_board(CAMERA, rays, 2, (9, 6), 0.12,
+                                            cv2.Rodrigues(rotation)[0], translation, rng))
+    return paths, points, on_field
+
+
+def test_calibrate_from_boards_and_field_points(parser, capsys, tmp_path, board_images):
+    paths, points, _ = board_images
+    out_path = tmp_path / "calib.yaml"
+    code, out, err = run(parser, capsys, "calibrate", *paths, "--board", "9x6", "--square-m",
+                         "0.03", "--field-points", points, "--out", out_path)
+    assert code == 0, err
+    assert "RMS reprojection" in out and "wrote" in out
+    calib = CameraCalibration.load(out_path)
+    assert calib.size == (780, 580)
+    assert np.linalg.norm(calib.camera_center_m - CAMERA.camera_center_m) < 0.05
+    field = np.array([[1.5, -0.8, 0.14], [-1.0, 0.9, 0.14]])
+    assert np.abs(calib.project(field) - CAMERA.project(field)).max() < 1.0
+
+
+def test_calibrate_bad_input(parser, capsys, tmp_path, board_images):
+    paths, points, _ = board_images
+    common = ["--board", "9x6", "--square-m", "0.03", "--out", tmp_path / "c.yaml"]
+    code, _, err = run(parser, capsys, "calibrate", *paths[:3], tmp_path / "missing.png",
+                       "--field-points", points, *common)
+    assert code == 2 and "missing.png" in err and len(err.strip().splitlines()) == 1
+    code, _, err = run(parser, capsys, "calibrate", *paths, *common)
+    assert code == 2 and "--field-points" in err
+    code, _, err = run(parser, capsys, "calibrate", *paths, "--field-points",
+                       tmp_path / "nope.csv", *common)
+    assert code == 2 and "nope.csv" in err
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x_m,y_m,pixel_x,pixel_y\n1,2,3,4\n")
+    code, _, err = run(parser, capsys, "calibrate", *paths, "--field-points", bad, *common)
+    assert code == 2 and "'z_m'" in err
+    with pytest.raises(SystemExit):
+        parser.parse_args(["vision", "calibrate", str(paths[0]), "--board", "9by6",
+                           "--square-m", "0.03", "--out", "x.yaml"])
+
+
+def test_calibrate_with_a_board_lying_on_the_field(parser, capsys, tmp_path, board_images):
+    paths, _, on_field = board_images
+    out_path = tmp_path / "calib.yaml"
+    code, out, err = run(parser, capsys, "calibrate", *paths, "--board", "9x6", "--square-m",
+                         "0.03", "--image-for-extrinsics", on_field, "--field-square-m", "0.12",
+                         "--board-origin=-0.5,-0.3", "--board-yaw", "30", "--out", out_path)
+    assert code == 0, err
+    assert "the board in" in out
+    calib = CameraCalibration.load(out_path)
+    assert np.linalg.norm(calib.camera_center_m - CAMERA.camera_center_m) < 0.05
+    field = np.array([[1.5, -0.8, 0.14], [-1.0, 0.9, 0.14], [2.0, 1.2, 0.0]])
+    assert np.abs(calib.project(field) - CAMERA.project(field)).max() < 1.5
+    # The same image with the wrong board size: no board, exit 2 naming the image.
+    code, _, err = run(parser, capsys, "calibrate", *paths, "--board", "9x6", "--square-m",
+                       "0.03", "--image-for-extrinsics", on_field, "--field-board", "7x5",
+                       "--out", out_path)
+    assert code == 2 and "on_field.png" in err
