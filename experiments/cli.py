@@ -89,6 +89,23 @@ def _cmd_bench_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_vision(args: argparse.Namespace) -> int:
+    from experiments.bench import benchmark_scene
+    from vision.bench import bench_vision
+
+    renderer, robots, balls = benchmark_scene()
+    frames = [renderer.render(robots, balls) for _ in range(8)]
+    result = bench_vision(frames, renderer.calibration, None)
+    if args.json:
+        print(json.dumps({k: round(float(v), 2) for k, v in result.items()}))
+        return 0
+    print("vision pipeline, 12 robots + ball at 780 × 580, one core")
+    print(f"  undistort points: {result['fps_points']:7.0f} frames/s")
+    print(f"  undistort frame:  {result['fps_frame']:7.0f} frames/s")
+    print(f"  cost / one cvtColor pass: {result['ratio_to_cvtcolor']:.1f}x")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -134,6 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
     rend = bench_sub.add_parser("render", help="camera renderer frames per second")
     rend.add_argument("--json", action="store_true", help="print JSON")
     rend.set_defaults(func=_cmd_bench_render)
+    vis = bench_sub.add_parser("vision", help="vision pipeline frames per second")
+    vis.add_argument("--json", action="store_true", help="print JSON")
+    vis.set_defaults(func=_cmd_bench_vision)
 
     simp = sub.add_parser("sim", help="simulator scenarios")
     sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")
@@ -157,6 +177,10 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--seconds", type=float, default=None, help="length (scene default)")
     render.add_argument("--no-mp4", action="store_true", help="skip the viewing copy")
     render.set_defaults(func=_cmd_sim_render)
+
+    from vision.cli import register as register_vision
+
+    register_vision(sub)
 
     config = sub.add_parser("config", help="robot controller configuration (TOML)")
     config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")

@@ -1,0 +1,166 @@
+"""The detection pipeline: one ordered list of stages (SSL-Vision's stack, STYLE.md).
+
+    frame (BGR, as captured)
+      0. undistort the frame            optional, undistort="frame"     cv2.remap
+      1. classify colours               vision.colors.classify          ColorMasks
+      2. blobs                          vision.blobs.find_blobs         BlobSet (sub-pixel)
+         → marker plane                 vision.blobs.to_plane           x_m, y_m (calibrated)
+      3. robots                         vision.detect.detect_robots     RobotDetection
+      4. balls                          vision.detect.detect_balls      BallDetection
+      → FrameDetections
+
+Distortion is handled in one of two ways. ``undistort="points"`` (default):
+blobs are found in the captured image and only their centroids are undistorted
+when they are back-projected (exact and cheap). ``undistort="frame"``: the whole
+frame is remapped first (what the paper did), blobs are found in the
+undistorted image and back-projected without distortion. Either way every
+reported pixel coordinate is one of the captured (distorted) image.
+
+Drawing (:func:`draw_detections`) is separate and never feeds back into
+processing.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import cv2
+import numpy as np
+
+from vision.blobs import BlobSet, SizeFilter, find_blobs, to_plane
+from vision.calibration import CameraCalibration
+from vision.colors import ColorProfile, auto_calibrate, check_bgr, classify
+from vision.detect import DEFAULT_PATTERN, PatternConfig, detect_balls, detect_robots
+from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DOT_RADIUS_M
+from vision.types import FrameDetections
+
+UNDISTORT_MODES = ("points", "frame")
+
+
+def _size_filter(calibration: CameraCalibration, robot_height_m: float) -> SizeFilter:
+    """Blob areas to accept: from the dot sizes seen across the image (5 × 5 grid)."""
+    w, h = calibration.size
+    grid = np.array([[x, y] for x in np.linspace(0, w - 1, 5) for y in np.linspace(0, h - 1, 5)])
+    on_plane = calibration.pixels_to_plane(grid, robot_height_m)
+    ok = np.all(np.isfinite(on_plane), axis=1)
+    mpp = np.array([calibration.meters_per_pixel(x, y, robot_height_m) for x, y in on_plane[ok]])
+    mpp = mpp[np.isfinite(mpp) & (mpp > 0)]
+    if len(mpp) == 0:
+        return SizeFilter.for_image(w, h)
+    return SizeFilter.for_dot_diameter(2.0 * CORNER_DOT_RADIUS_M / float(mpp.max()),
+                                       2.0 * CENTER_DOT_RADIUS_M / float(mpp.min()))
+
+
+class VisionPipeline:
+    """Detection of robots and balls in overhead frames (stages in the module docstring).
+
+    Args:
+        calibration: the camera; None detects in pixels only (no x_m, y_m, theta).
+        profile: colour thresholds; None calibrates them automatically from the
+            first frame processed (:func:`vision.colors.auto_calibrate`).
+        robot_height_m: height of the marker plane (robot tops) above the floor, m.
+        undistort: "points" (undistort blob centroids) or "frame" (remap the frame).
+        pattern: tolerances of the pattern match.
+    """
+
+    def __init__(self, calibration: CameraCalibration | None,
+                 profile: ColorProfile | None = None, robot_height_m: float = 0.14,
+                 undistort: str = "points", pattern: PatternConfig = DEFAULT_PATTERN):
+        if undistort not in UNDISTORT_MODES:
+            raise ValueError(f"undistort: must be one of {UNDISTORT_MODES}, got {undistort!r}")
+        if undistort == "frame" and calibration is None:
+            raise ValueError("undistort='frame' needs a calibration")
+        if not (math.isfinite(robot_height_m) and robot_height_m >= 0.0):
+            raise ValueError(f"robot_height_m: must be finite and ≥ 0, got {robot_height_m!r}")
+        if calibration is not None and robot_height_m >= calibration.camera_center_m[2]:
+            raise ValueError(f"robot_height_m {robot_height_m} is not below the camera "
+                             f"({calibration.camera_center_m[2]:.3f} m)")
+        self.calibration = calibration
+        self.profile = profile
+        self.robot_height_m = float(robot_height_m)
+        self.undistort = undistort
+        self.pattern = pattern
+        self._maps = None
+        if undistort == "frame":
+            assert calibration is not None
+            self._maps = cv2.convertMaps(*calibration.undistort_maps(), cv2.CV_16SC2)
+        self._size = (_size_filter(calibration, self.robot_height_m)
+                      if calibration is not None else None)
+
+    def process(self, frame_bgr: np.ndarray, frame_index: int = 0,
+                t_s: float = 0.0) -> FrameDetections:
+        """Detections in one frame (BGR uint8, the calibration's size)."""
+        check_bgr(frame_bgr)
+        height, width = frame_bgr.shape[:2]
+        cal = self.calibration
+        if cal is not None:
+            cal.with_size_check(width, height)
+        if self.profile is None:
+            self.profile = auto_calibrate(frame_bgr)
+        size = self._size or SizeFilter.for_image(width, height)
+        h = self.robot_height_m
+
+        image = self._undistorted(frame_bgr)                        # 0. undistort (optional)
+        masks = classify(image, self.profile)                       # 1. colours
+        blobs = self._on_marker_plane(find_blobs(image, masks, size))  # 2. blobs (→ plane)
+        robots = detect_robots(blobs, cal, h, self.pattern)         # 3. robots
+        balls = detect_balls(blobs, robots, cal, h, self.pattern)   # 4. balls
+        return FrameDetections(int(frame_index), float(t_s), robots, balls, blobs.to_blobs())
+
+    def _undistorted(self, frame_bgr: np.ndarray) -> np.ndarray:
+        """The frame remapped onto the undistorted image (undistort="frame"), else itself."""
+        if self._maps is None:
+            return frame_bgr
+        return cv2.remap(frame_bgr, self._maps[0], self._maps[1], cv2.INTER_LINEAR)
+
+    def _on_marker_plane(self, blobs: BlobSet) -> BlobSet:
+        """Blobs back-projected onto the marker plane (pixels of the captured image);
+        unchanged without a calibration."""
+        cal = self.calibration
+        if cal is None:
+            return blobs
+        if self._maps is None:
+            return to_plane(blobs, cal, self.robot_height_m, distorted=True)
+        blobs = to_plane(blobs, cal, self.robot_height_m, distorted=False)
+        if len(blobs) == 0:
+            return blobs
+        assert blobs.x_m is not None and blobs.y_m is not None
+        px = cal.project(np.column_stack([blobs.x_m, blobs.y_m,
+                                          np.full(len(blobs), self.robot_height_m)]))
+        return replace(blobs, x=px[:, 0], y=px[:, 1])
+
+
+_DRAW_COLORS = {"blue": (255, 80, 0), "yellow": (0, 230, 255), "pink": (200, 60, 255),
+                "green": (60, 220, 60), "orange": (0, 140, 255)}
+
+
+def draw_detections(frame_bgr: np.ndarray, detections: FrameDetections,
+                    calibration: CameraCalibration | None = None,
+                    robot_height_m: float = 0.14) -> np.ndarray:
+    """A copy of the frame with blobs, robots (team and id; heading when a calibration is
+    given) and balls drawn on it."""
+    check_bgr(frame_bgr)
+    out = frame_bgr.copy()
+    scale = max(1.0, min(out.shape[:2]) / 580.0)
+    for b in detections.blobs:
+        r = max(2, round(math.sqrt(b.area_px / math.pi)))
+        cv2.circle(out, (round(b.pixel_x), round(b.pixel_y)), r + 1, _DRAW_COLORS[b.color], 1,
+                   cv2.LINE_AA)
+    for r in detections.robots:
+        c = (round(r.pixel_x), round(r.pixel_y))
+        rad = round(14 * scale)
+        cv2.circle(out, c, rad, (255, 255, 255), 1, cv2.LINE_AA)
+        label = f"{r.team[0].upper()}{'?' if r.robot_id is None else r.robot_id}"
+        cv2.putText(out, label, (c[0] + rad, c[1] - rad), cv2.FONT_HERSHEY_SIMPLEX,
+                    0.4 * scale, (255, 255, 255), 1, cv2.LINE_AA)
+        if calibration is not None and r.theta_rad is not None and r.x_m is not None \
+                and r.y_m is not None:
+            tip = calibration.project(np.array([[r.x_m + 0.09 * math.cos(r.theta_rad),
+                                                 r.y_m + 0.09 * math.sin(r.theta_rad),
+                                                 robot_height_m]]))[0]
+            cv2.line(out, c, (round(tip[0]), round(tip[1])), (255, 255, 255), 1, cv2.LINE_AA)
+    for b in detections.balls:
+        cv2.circle(out, (round(b.pixel_x), round(b.pixel_y)), round(6 * scale), (0, 0, 255), 1,
+                   cv2.LINE_AA)
+    return out
