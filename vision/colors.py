@@ -44,6 +44,7 @@ Automatic calibration (:func:`auto_calibrate`) from one frame:
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -51,6 +52,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from vision.color_lut import build_lut, lookup
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DISTANCE_M, CORNER_DOT_RADIUS_M
 
 COLOR_NAMES: tuple[str, ...] = ("blue", "yellow", "pink", "green", "orange")
@@ -288,79 +290,27 @@ def check_bgr(frame_bgr: np.ndarray) -> None:
         raise ValueError(f"frame: image too small ({frame_bgr.shape[1]}×{frame_bgr.shape[0]})")
 
 
-_SPARSE_FRACTION = 0.05
-"""Test classes pixel by pixel (numpy) when at most this fraction of the frame can pass
-them; otherwise run the range tests over whole planes."""
-
-
-def _hue_set(rng: HsvRange) -> set[int]:
-    return {(rng.h_min + k) % 180 for k in range((rng.h_max - rng.h_min) % 180 + 1)}
+@functools.lru_cache(maxsize=16)
+def _lut(profile: ColorProfile) -> np.ndarray:
+    """The profile's classes for every BGR colour (built once per profile, ≈ 0.1 s)."""
+    boxes = []
+    for color in COLOR_NAMES:
+        r = profile.range_of(color)
+        boxes.append((r.h_min, r.h_max, r.s_min, r.s_max, r.v_min, r.v_max))
+    return build_lut(tuple(boxes))
 
 
 def classify(frame_bgr: np.ndarray, profile: ColorProfile) -> ColorMasks:
-    """Classes of every pixel: one BGR→HSV conversion, then per class a range test on each
-    constrained plane (``inRange`` / ``threshold``) whose results are ANDed.
+    """Classes of every pixel: bit i where the pixel's HSV lies in class i's box.
 
-    Same result, faster: the classes whose hue interval holds the frame's dominant hue
-    (a green carpet's, for the green class) are tested over whole planes; the others,
-    when few pixels outside those hue intervals pass their lowest S and V floors, only
-    on those pixels.
+    Exactly the boxes' decision, computed by one table lookup per pixel
+    (:mod:`vision.color_lut`), the way SSL-Vision thresholds through a LUT.
     """
     check_bgr(frame_bgr)
-    hsv = cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
-    planes = cv2.split(hsv)
-    ranges = [profile.range_of(c) for c in COLOR_NAMES]
-    step = max(1, min(hsv.shape[:2]) // 32)
-    background_hue = int(np.median(planes[0][step // 2::step, step // 2::step]))
-    dense = [i for i, r in enumerate(ranges) if background_hue in _hue_set(r)]
-    rest = [i for i in range(len(ranges)) if i not in dense]
-    dense_hues = set().union(*(_hue_set(ranges[i]) for i in dense))
-    if any(dense_hues & _hue_set(ranges[i]) for i in rest):  # cannot separate by hue
-        dense, rest = list(range(len(ranges))), []
-    bits = np.zeros(hsv.shape[:2], np.uint8)
-    hue_of = {}
-    for i in dense:
-        hue_of[i] = _hue_mask(planes[0], ranges[i])
-        cv2.bitwise_or(bits, _mask(planes, ranges[i], 1 << i, hue_of[i]), dst=bits)
-    if not rest:
-        return ColorMasks(bits)
-    s_floor = min(ranges[i].s_min for i in rest)
-    v_floor = min(ranges[i].v_min for i in rest)
-    if s_floor > 0 or v_floor > 0:
-        candidate = np.full_like(planes[0], 255)
-        for plane, floor in ((planes[1], s_floor), (planes[2], v_floor)):
-            if floor > 0:
-                t = _channel_test(plane, floor, 255, 255)
-                assert t is not None
-                cv2.bitwise_and(candidate, t, dst=candidate)
-        for i in dense:
-            cv2.bitwise_and(candidate, cv2.bitwise_not(hue_of[i]), dst=candidate)
-        if cv2.countNonZero(candidate) <= _SPARSE_FRACTION * candidate.size:
-            _classify_sparse(hsv, candidate, ranges, rest, bits)
-            return ColorMasks(bits)
-    for i in rest:
-        cv2.bitwise_or(bits, _mask(planes, ranges[i], 1 << i), dst=bits)
+    frame = np.ascontiguousarray(frame_bgr)
+    bits = np.empty(frame.shape[:2], np.uint8)
+    lookup(frame, _lut(profile), bits)
     return ColorMasks(bits)
-
-
-def _classify_sparse(hsv: np.ndarray, candidate: np.ndarray, ranges: list[HsvRange],
-                     classes: list[int], bits: np.ndarray) -> None:
-    """Set the bits of ``classes`` on the candidate pixels (no other pixel can be in them)."""
-    points = cv2.findNonZero(candidate)
-    if points is None:
-        return
-    xy = points.reshape(-1, 2)
-    values = hsv[xy[:, 1], xy[:, 0]]
-    h, s, v = values[:, 0], values[:, 1], values[:, 2]
-    out = np.zeros(len(xy), np.uint8)
-    for i in classes:
-        rng = ranges[i]
-        in_h = ((h >= rng.h_min) | (h <= rng.h_max)) if rng.wraps else (
-            (h >= rng.h_min) & (h <= rng.h_max))
-        inside = in_h & (s >= rng.s_min) & (s <= rng.s_max) & (v >= rng.v_min) & (
-            v <= rng.v_max)
-        out[inside] |= 1 << i
-    bits[xy[:, 1], xy[:, 0]] |= out
 
 
 # ============================================================ auto-calibration
