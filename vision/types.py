@@ -45,7 +45,10 @@ class RobotDetection:
         confidence: 0–1, how well the dots fit the standard pattern.
         x_m, y_m: pattern centre on the marker plane, m (None uncalibrated).
         theta_rad: heading fitted from all dots found, rad in [-π, π)
-            (None uncalibrated or with fewer than two corners).
+            (None uncalibrated, with fewer than two corners, when the corners
+            found fit two slot assignments equally well — two diagonal
+            corners, or two on one side — or when the rigid fit's RMS
+            residual exceeds the pattern config's limit).
     """
 
     team: str
