@@ -46,20 +46,24 @@ def _cmd_sim_turn(args: argparse.Namespace) -> int:
     if args.trials < 1:
         print("--trials: must be >= 1", file=sys.stderr)
         return 2
-    print("Rotate in place on the lab floor (as-built robots, simulator truth), "
+    source = "camera + vision" if args.vision else "simulator truth"
+    print(f"Rotate in place on the lab floor (as-built robots, measured by {source}), "
           f"{args.trials} trial(s) per cell, seeds from {args.seed}")
-    print(f"{'target':>7} {'mode':>8} {'mean err':>9} {'mean |err|':>10} {'std':>6}"
+    extra = f" {'truth err':>9}" if args.vision else ""
+    print(f"{'target':>7} {'mode':>8} {'mean err':>9} {'mean |err|':>10} {'std':>6}{extra}"
           f"   paper: before  after")
     for target in args.angles:
         for mode in args.modes:
-            trials = [run_rotation_trial(target, mode, args.seed + k) for k in range(args.trials)]
-            s = summarise(trials)
+            trials = [run_rotation_trial(target, mode, args.seed + k, vision=args.vision)
+                      for k in range(args.trials)]
+            s = summarise(trials, vision=args.vision)
             before = TABLE1_BEFORE_DEG.get(int(target))
             after = TABLE1_AFTER_DEG.get(int(target))
             paper = (f"{before:14.2f} {after:6.2f}" if before is not None and after is not None
                      else "")
+            truth = (f" {summarise(trials).mean_error_deg:8.2f}°" if args.vision else "")
             print(f"{target:6.0f}° {mode:>8} {s.mean_error_deg:8.2f}° {s.mean_abs_error_deg:9.2f}° "
-                  f"{s.std_error_deg:5.2f}°  {paper}")
+                  f"{s.std_error_deg:5.2f}°{truth}  {paper}")
     return 0
 
 
@@ -165,6 +169,8 @@ def build_parser() -> argparse.ArgumentParser:
                       choices=["encoder", "fusion", "kalman"])
     turn.add_argument("--trials", type=int, default=3, help="trials per angle and mode")
     turn.add_argument("--seed", type=int, default=0, help="seed of the first trial")
+    turn.add_argument("--vision", action="store_true",
+                      help="measure through the overhead camera and vision (truth beside it)")
     turn.set_defaults(func=_cmd_sim_turn)
     from experiments.scenes import SCENES
 

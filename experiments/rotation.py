@@ -1,7 +1,9 @@
 """Experiment 1 (the paper's Table 1): rotate in place, measure the heading error.
 
-This module runs trials in the simulator and reads the result from simulator
-truth; measuring through the camera and vision builds on it.
+Each trial runs in the simulator; the turn is read from simulator truth and,
+with ``vision=True``, measured as the paper did: through the overhead camera,
+averaging ``MEASURE_S`` of frames before the turn and after the robot has
+settled, the error being the measured turn minus the target.
 """
 
 from __future__ import annotations
@@ -10,9 +12,11 @@ import math
 import statistics
 from dataclasses import dataclass
 
-from robot_ctrl import MotionCommand
+from experiments.rig import VisionRig
+from robot_ctrl import MotionCommand, wrap
 from sim2d import Field, World
 
+MEASURE_S = 0.5
 SETTLE_RATE_RAD_S = 0.01
 SETTLE_HOLD_S = 0.25
 MAX_TURN_TIME_S = 10.0
@@ -29,6 +33,9 @@ class RotationTrial:
         truth_error_deg: true turned angle minus target, degrees (like Table 1).
         estimate_error_deg: the robot's belief minus the truth, degrees.
         settle_time_s: when the robot had come to rest, s.
+        vision_error_deg: measured (camera) turn minus target, degrees; NaN
+            without vision.
+        vision_frames: frames averaged (before + after the turn) with vision.
     """
 
     target_deg: float
@@ -37,6 +44,8 @@ class RotationTrial:
     truth_error_deg: float
     estimate_error_deg: float
     settle_time_s: float
+    vision_error_deg: float = math.nan
+    vision_frames: int = 0
 
 
 def turn_target_rad(start_rad: float, target_deg: float) -> float:
@@ -65,22 +74,34 @@ def settle(world: World, team: str, robot_id: int, max_s: float = MAX_TURN_TIME_
     return world.time_s
 
 
-def run_rotation_trial(target_deg: float, mode: str, seed: int) -> RotationTrial:
-    """Rotate an as-built robot in place on the lab floor and measure it from truth."""
+def run_rotation_trial(target_deg: float, mode: str, seed: int,
+                       vision: bool = False) -> RotationTrial:
+    """Rotate an as-built robot in place on the lab floor by ``target_deg``.
+
+    The robot's heading is averaged over ``MEASURE_S`` of camera frames before
+    the turn and after it has settled, from truth and, with ``vision``,
+    through the camera; the error is the heading change minus the target (on
+    the branch nearest the target: a camera sees headings, not turns).
+    """
     world = World(Field.lab(), seed=seed)
     world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode=mode)
+    rig = VisionRig(world, seed=seed, vision=vision)
+    before = rig.measure("blue", 0, MEASURE_S)
     start = world.robot_heading_unwrapped("blue", 0)
     world.command("blue", 0, MotionCommand(0.0, 0.0, turn_target_rad(start, target_deg)))
     world.run_for(0.5 + math.radians(target_deg) / world.robot_controller(
         "blue", 0).params.max_yaw_rate_rad_s)
     settle_time = settle(world, "blue", 0)
-    turned = world.robot_heading_unwrapped("blue", 0) - start
-    est_err = math.atan2(math.sin(world.robot_estimate("blue", 0)
-                                  - world.robot_truth("blue", 0).theta_rad),
-                         math.cos(world.robot_estimate("blue", 0)
-                                  - world.robot_truth("blue", 0).theta_rad))
-    return RotationTrial(float(target_deg), mode, seed, math.degrees(turned) - target_deg,
-                         math.degrees(est_err), settle_time)
+    after = rig.measure("blue", 0, MEASURE_S)
+    target = math.radians(target_deg)
+    truth_err = wrap(after.truth_theta_rad - before.truth_theta_rad - target)
+    est_err = wrap(world.robot_estimate("blue", 0) - world.robot_truth("blue", 0).theta_rad)
+    vision_err = math.nan
+    if vision:
+        vision_err = math.degrees(wrap(after.theta_rad - before.theta_rad - target))
+    return RotationTrial(float(target_deg), mode, seed, math.degrees(truth_err),
+                         math.degrees(est_err), settle_time, vision_err,
+                         before.detected + after.detected)
 
 
 @dataclass(frozen=True)
@@ -95,11 +116,12 @@ class RotationSummary:
     std_error_deg: float
 
 
-def summarise(trials: list[RotationTrial]) -> RotationSummary:
-    """Mean signed error (Table 1's figure), mean |error| and sample std."""
+def summarise(trials: list[RotationTrial], vision: bool = False) -> RotationSummary:
+    """Mean signed error (Table 1's figure), mean |error| and sample std, of the truth
+    errors or (``vision``) of the camera-measured ones."""
     if not trials:
         raise ValueError("trials: empty")
-    errors = [t.truth_error_deg for t in trials]
+    errors = [t.vision_error_deg if vision else t.truth_error_deg for t in trials]
     return RotationSummary(trials[0].target_deg, trials[0].mode, len(errors),
                            statistics.fmean(errors), statistics.fmean(abs(e) for e in errors),
                            statistics.stdev(errors) if len(errors) > 1 else 0.0)

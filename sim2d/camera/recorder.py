@@ -47,17 +47,31 @@ class CameraRecorder:
         on_frame: optional callback for every frame.
         seed: seeds the camera's imperfections.
         mp4: also write the viewing copy.
+        renderer: reuse a renderer built for ``params`` and the world's field
+            (building one takes ≈ 0.5 s); its per-frame noise is reseeded with
+            ``seed``.
+
+    ``enabled = False`` pauses the camera (no frames, no truth rows) while the
+    world runs on, e.g. between the measurement windows of an experiment.
     """
 
     def __init__(self, world: object, params: CameraParams | None = None,
                  out_dir: str | Path | None = None,
                  on_frame: Callable[[int, float, np.ndarray], None] | None = None,
-                 seed: int = 0, mp4: bool = True) -> None:
+                 seed: int = 0, mp4: bool = True,
+                 renderer: FrameRenderer | None = None) -> None:
         self.params = params if params is not None else CameraParams()
         self.calibration = self.params.calibration()
         self.world = world
-        self.renderer = FrameRenderer(self.calibration, world.field,  # type: ignore[attr-defined]
-                                      imperfections=self.params.imperfections, seed=seed)
+        if renderer is None:
+            renderer = FrameRenderer(self.calibration, world.field,  # type: ignore[attr-defined]
+                                     imperfections=self.params.imperfections, seed=seed)
+        elif renderer.calibration != self.calibration:
+            raise ValueError("renderer: built for another camera than params")
+        else:
+            renderer.reseed_frames(seed)
+        self.renderer = renderer
+        self.enabled = True
         self.on_frame = on_frame
         self.truth: list[TruthRow] = []
         self.frames = 0
@@ -77,6 +91,8 @@ class CameraRecorder:
 
     def capture(self, world: object) -> None:
         """Render the world as it is now (called by the world's clock)."""
+        if not self.enabled:
+            return
         w = world
         t_s = w.tick / BASE_RATE_HZ  # type: ignore[attr-defined]
         robots = []

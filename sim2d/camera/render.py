@@ -103,6 +103,7 @@ class FrameRenderer:
         self._marker_bgr = self._shaded_marker_colors()
         self.background = self._background(p0)
         self._noise = self._noise_bank()
+        self._frame_rng = np.random.default_rng([seed, 1])
 
     # ------------------------------------------------------------- static parts
 
@@ -173,6 +174,14 @@ class FrameRenderer:
             bank.append((np.clip(n, 0, 255).astype(np.uint8), np.clip(-n, 0, 255).astype(np.uint8)))
         return bank
 
+    def reseed_frames(self, seed: int) -> None:
+        """Restart the per-frame randomness (which noise frame is added) from ``seed``.
+
+        The scene's static imperfections (light, shades, noise bank) stay: they
+        belong to the camera. Lets one renderer serve many seeded trials.
+        """
+        self._frame_rng = np.random.default_rng([seed, 1])
+
     # ---------------------------------------------------------------- per frame
 
     def _dots(self, team: str, robot_id: int) -> np.ndarray:
@@ -231,7 +240,7 @@ class FrameRenderer:
                 roi = frame[v0:v1, u0:u1]
                 roi[:] = cv2.GaussianBlur(roi, (0, 0), sigma, borderType=cv2.BORDER_REPLICATE)
         if self._noise:
-            pos, neg = self._noise[int(self._rng.integers(len(self._noise)))]
+            pos, neg = self._noise[int(self._frame_rng.integers(len(self._noise)))]
             cv2.add(frame, pos, dst=frame)
             cv2.subtract(frame, neg, dst=frame)
         return frame

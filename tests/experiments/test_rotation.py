@@ -36,3 +36,11 @@ def test_cli_sim_turn(capsys):
     mean_err = float(row.split()[2].rstrip("°"))
     assert 1.0 < mean_err < 5.0
     assert main(["sim", "turn", "--trials", "0"]) == 2
+
+
+def test_vision_measures_the_turn_like_truth():
+    for mode, target in (("encoder", 270), ("fusion", 90)):
+        trial = run_rotation_trial(target, mode, seed=5, vision=True)
+        assert trial.vision_frames == 60  # 0.5 s before and after, every frame decoded
+        assert abs(trial.vision_error_deg - trial.truth_error_deg) < 0.3
+    assert 5.0 < run_rotation_trial(270, "encoder", seed=5).truth_error_deg < 14.0

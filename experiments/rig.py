@@ -1,0 +1,139 @@
+"""A trial rig: a simulated world watched by the overhead camera, measured by vision.
+
+The experiments measure the robots the way the paper did — through the
+camera — and read simulator truth beside it. Vision sees only the rendered
+frames and the camera's calibration.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from robot_ctrl import wrap
+from sim2d import Field, World
+from sim2d.camera import CameraParams, CameraRecorder, FrameRenderer
+from vision.pipeline import VisionPipeline
+
+
+@functools.lru_cache(maxsize=4)
+def shared_renderer(params: CameraParams, field: Field) -> FrameRenderer:
+    """One renderer per camera and field per process (building one takes ≈ 0.5 s)."""
+    return FrameRenderer(params.calibration(), field, imperfections=params.imperfections,
+                         seed=12345)
+
+
+@dataclass(frozen=True)
+class PoseMeasurement:
+    """A robot's pose averaged over a window of frames, from vision and from truth.
+
+    Without vision only the truth fields are set (the rest NaN, detected 0).
+
+    Attributes:
+        frames: frames in the window.
+        detected: frames in which vision found the robot (decoded, with heading).
+        x_m, y_m, theta_rad: vision's mean (circular mean for the heading);
+            NaN when never detected.
+        truth_x_m, truth_y_m, truth_theta_rad: truth's mean over the same frames.
+        position_rms_m, heading_rms_rad: vision − truth per frame, RMS.
+    """
+
+    frames: int
+    detected: int
+    x_m: float
+    y_m: float
+    theta_rad: float
+    truth_x_m: float
+    truth_y_m: float
+    truth_theta_rad: float
+    position_rms_m: float
+    heading_rms_rad: float
+
+
+def _circular_mean(angles: list[float]) -> float:
+    return math.atan2(sum(math.sin(a) for a in angles), sum(math.cos(a) for a in angles))
+
+
+class VisionRig:
+    """Camera + vision over a world; measure a robot during chosen windows.
+
+    Args:
+        world: the world to watch (robots added, not yet stepped).
+        camera: camera placement and lens (default: the lab camera).
+        seed: per-trial camera noise.
+        robot_height_m: the marker plane height vision assumes.
+        vision: False samples only the truth at the camera's frame times (no
+            rendering), so truth-only runs average the same windows.
+    """
+
+    def __init__(self, world: World, camera: CameraParams | None = None, seed: int = 0,
+                 robot_height_m: float = 0.14, vision: bool = True) -> None:
+        self.world = world
+        params = camera if camera is not None else CameraParams()
+        self.vision = vision
+        self._active = False
+        if vision:
+            self.recorder: CameraRecorder | None = CameraRecorder(
+                world, params, on_frame=self._on_frame, seed=seed,
+                renderer=shared_renderer(params, world.field))
+            self.recorder.enabled = False
+            self.pipeline: VisionPipeline | None = VisionPipeline(
+                self.recorder.calibration, robot_height_m=robot_height_m)
+        else:
+            self.recorder = None
+            self.pipeline = None
+            world.add_periodic(params.period_ticks, self._sample_truth)
+        self._target: tuple[str, int] | None = None
+        self._seen: list[tuple[float, float, float]] = []
+        self._truth: list[tuple[float, float, float]] = []
+        self._pairs: list[tuple[float, float]] = []
+
+    def _sample_truth(self, world: World) -> None:
+        if self._active and self._target is not None:
+            truth = world.robot_truth(*self._target)
+            self._truth.append((truth.x_m, truth.y_m, truth.theta_rad))
+
+    def _on_frame(self, index: int, t_s: float, frame: np.ndarray) -> None:
+        if self._target is None or self.pipeline is None:
+            return
+        team, rid = self._target
+        truth = self.world.robot_truth(team, rid)
+        self._truth.append((truth.x_m, truth.y_m, truth.theta_rad))
+        found = [d for d in self.pipeline.process(frame, index, t_s).robots
+                 if d.team == team and d.robot_id == rid and d.theta_rad is not None]
+        if len(found) == 1:
+            d = found[0]
+            self._seen.append((d.x_m, d.y_m, d.theta_rad))
+            self._pairs.append((math.hypot(d.x_m - truth.x_m, d.y_m - truth.y_m),
+                                wrap(d.theta_rad - truth.theta_rad)))
+
+    def measure(self, team: str, robot_id: int, seconds: float) -> PoseMeasurement:
+        """Run the world for ``seconds`` with the camera on and average the robot's pose."""
+        self._target = (team, robot_id)
+        self._seen, self._truth, self._pairs = [], [], []
+        self._active = True
+        if self.recorder is not None:
+            self.recorder.enabled = True
+        try:
+            self.world.run_for(seconds)
+        finally:
+            if self.recorder is not None:
+                self.recorder.enabled = False
+            self._active = False
+            self._target = None
+        nan = float("nan")
+        truth = np.array(self._truth) if self._truth else np.full((1, 3), nan)
+        seen = self._seen
+        pairs = np.array(self._pairs) if self._pairs else np.full((1, 2), nan)
+        return PoseMeasurement(
+            frames=len(self._truth), detected=len(seen),
+            x_m=float(np.mean([s[0] for s in seen])) if seen else nan,
+            y_m=float(np.mean([s[1] for s in seen])) if seen else nan,
+            theta_rad=_circular_mean([s[2] for s in seen]) if seen else nan,
+            truth_x_m=float(np.mean(truth[:, 0])), truth_y_m=float(np.mean(truth[:, 1])),
+            truth_theta_rad=_circular_mean(list(truth[:, 2])),
+            position_rms_m=float(np.sqrt(np.mean(pairs[:, 0] ** 2))),
+            heading_rms_rad=float(np.sqrt(np.mean(pairs[:, 1] ** 2))))
