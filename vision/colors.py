@@ -512,6 +512,49 @@ def _tighten(rng: HsvRange, everything: _BoxCounter, ignored: _BoxCounter, truth
                     v1 * _V_BIN + _V_BIN - 1)
 
 
+_MAX_FALSE_DOTS = 2
+"""Dot-sized components a class may still accept outside its samples after tightening."""
+
+
+def _suppress_false_dots(planes: tuple[np.ndarray, np.ndarray, np.ndarray], rng: HsvRange,
+                         truth_mask: np.ndarray, min_area: float) -> HsvRange:
+    """Raise the V (else S) floor until the box no longer accepts dot-sized specks
+    outside the samples.
+
+    The tightening tolerates scattered pixels (they vanish under an opening), but
+    on a noisy carpet whose hue touches a marker's, such pixels clump into
+    components the size of a far dot and would become false corners. Each step
+    raises one floor by 8 while at least half of the sample pixels stay in.
+    """
+    outside = cv2.bitwise_not(truth_mask)
+    truth_total = max(1, cv2.countNonZero(cv2.bitwise_and(_mask(planes, rng), truth_mask)))
+
+    def false_dots(r: HsvRange) -> int:
+        mask = cv2.bitwise_and(_mask(planes, r), outside)
+        _, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        return int(np.count_nonzero(stats[1:, cv2.CC_STAT_AREA] >= min_area))
+
+    def kept(r: HsvRange) -> int:
+        return cv2.countNonZero(cv2.bitwise_and(_mask(planes, r), truth_mask))
+
+    count = false_dots(rng)
+    while count > _MAX_FALSE_DOTS:
+        options = []
+        if rng.v_min + 8 <= min(rng.v_max, 240):
+            options.append(HsvRange(rng.h_min, rng.h_max, rng.s_min, rng.s_max,
+                                    rng.v_min + 8, rng.v_max))
+        if rng.s_min + 8 <= min(rng.s_max, 240):
+            options.append(HsvRange(rng.h_min, rng.h_max, rng.s_min + 8, rng.s_max,
+                                    rng.v_min, rng.v_max))
+        options = [o for o in options if kept(o) >= 0.5 * truth_total]
+        if not options:
+            break
+        scored = sorted(((false_dots(o), -kept(o), k, o) for k, o in enumerate(options)))
+        new_count, _, _, rng = scored[0]
+        count = new_count
+    return rng
+
+
 def _harmless_pixels(planes: tuple[np.ndarray, np.ndarray, np.ndarray], rng: HsvRange,
                      radius_px: int, max_dot_area: float | None) -> np.ndarray:
     """Pixels of a class box that do not count against it while it is tightened.
@@ -639,6 +682,7 @@ def auto_calibrate(frame_bgr: np.ndarray, base: ColorProfile = DEFAULT_PROFILE) 
         harmless = _harmless_pixels(planes, rng, open_px,
                                     None if color in sampled else max_area)
         ignored = _BoxCounter(hsv, cv2.bitwise_and(harmless, cv2.bitwise_not(truth_mask)))
-        ranges[color] = _tighten(rng, everything, ignored, truth, n_pixels)
+        rng = _tighten(rng, everything, ignored, truth, n_pixels)
+        ranges[color] = _suppress_false_dots(planes, rng, truth_mask, min_area)
     ranges = _split_overlaps(ranges, sampled)
     return ColorProfile(**ranges)

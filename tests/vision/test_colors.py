@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from tests.vision.synth import SHADES, Palette, Scene, SynthRobot, lab_camera, render
+from vision.calibration import CameraCalibration
 from vision.colors import (
     COLOR_NAMES,
     DEFAULT_PROFILE,
@@ -141,3 +142,22 @@ def test_auto_calibration_of_an_empty_field_classifies_nothing():
     frame = render(CAMERA, Scene(), seed=4)
     profile = auto_calibrate(frame)
     assert cv2.countNonZero(classify(frame, profile).bits) < 50
+
+
+@pytest.mark.parametrize("seed", [6, 7, 8, 9])
+def test_auto_calibration_keeps_carpet_specks_out_of_green(seed):
+    """A camera whose white balance pushes the carpet's hue against the marker green:
+    noise must not clump into dot-sized green specks (they would become false corners)."""
+    from sim2d import Field
+    from sim2d.camera import FrameRenderer, RobotView
+    from vision.blobs import SizeFilter, find_blobs
+
+    calib = CameraCalibration.looking_down(780, 580, 560.0, (0.0, 0.0, 4.0),
+                                           dist_coeffs=(-0.22, 0.06, 0.0005, -0.0003, 0.0))
+    frame = FrameRenderer(calib, Field.lab(), seed=seed).render(
+        [RobotView("yellow", 6, 0.8, -0.4, 1.0)])
+    masks = classify(frame, auto_calibrate(frame))
+    assert cv2.countNonZero(masks.green) < 500  # ID 6 has three green dots: ≈ 75 px
+    greens = [b for b in find_blobs(frame, masks, SizeFilter(5.0, 120.0)).to_blobs()
+              if b.color == "green"]
+    assert len(greens) == 3
