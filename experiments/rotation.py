@@ -49,11 +49,8 @@ class RotationTrial:
 
 
 def turn_target_rad(start_rad: float, target_deg: float) -> float:
-    """The heading command for a counter-clockwise turn of ``target_deg`` from ``start_rad``.
-
-    Targets of 180° and more are beyond [-π, π) of a start at 0 and are
-    tracked on the controller's unwrapped heading, so a 360° turn turns once.
-    """
+    """The unwrapped heading target of a counter-clockwise turn of ``target_deg`` from the
+    controller's unwrapped heading ``start_rad`` (command it with ``heading_unwrapped``)."""
     return start_rad + math.radians(target_deg)
 
 
@@ -87,8 +84,9 @@ def run_rotation_trial(target_deg: float, mode: str, seed: int,
     world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode=mode)
     rig = VisionRig(world, seed=seed, vision=vision)
     before = rig.measure("blue", 0, MEASURE_S)
-    start = world.robot_heading_unwrapped("blue", 0)
-    world.command("blue", 0, MotionCommand(0.0, 0.0, turn_target_rad(start, target_deg)))
+    start = world.robot_controller("blue", 0).heading_unwrapped_rad
+    world.command("blue", 0, MotionCommand(0.0, 0.0, turn_target_rad(start, target_deg),
+                                           heading_unwrapped=True))
     world.run_for(0.5 + math.radians(target_deg) / world.robot_controller(
         "blue", 0).params.max_yaw_rate_rad_s)
     settle_time = settle(world, "blue", 0)

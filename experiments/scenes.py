@@ -114,11 +114,13 @@ def render_scene(name: str, out_dir: str | Path, seed: int = 1, seconds: float |
         raise ValueError(f"seconds: must be > 0, got {length!r}")
     world = scene.build(seed)
     recorder = CameraRecorder(world, camera, out_dir=out_dir, seed=seed, mp4=mp4)
-    if not world.robots():
-        # Nothing to simulate: the camera still looks at the floor.
-        for _ in range(round(length * recorder.params.fps)):
-            recorder.capture(world)
-    else:
-        world.run_for(length)
-    recorder.close()
+    try:
+        if not world.robots():
+            # Nothing to simulate: the camera still looks at the floor.
+            for _ in range(round(length * recorder.params.fps)):
+                recorder.capture(world)
+        else:
+            world.run_for(length)
+    finally:
+        recorder.close()
     return RenderResult(Path(out_dir), recorder.frames, length)

@@ -115,10 +115,10 @@ class HeadingController:
         self.heading_unwrapped_rad = unwrap_step(self.heading_unwrapped_rad, theta)
 
         target = self.command.heading_rad
-        if is_wrapped(target):
-            error = wrap(target - theta)
-        else:
+        if self.command.heading_unwrapped or not is_wrapped(target):
             error = target - self.heading_unwrapped_rad
+        else:
+            error = wrap(target - theta)
         self.heading_error_rad = error
         omega_cmd = self.heading_pid.step(error, self.heading_unwrapped_rad)
 

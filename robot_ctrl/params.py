@@ -66,9 +66,11 @@ class RobotParams:
         motor_resistance_ohm: winding (terminal) resistance.
         motor_current_limit_a: the driver's current limit; the controller
             keeps its estimated current within it.
-        compass_offset_rad: heading of the field's +x axis as the compass
-            reads it (magnetic north to field x). Used by the hardware driver
-            to turn compass readings into world-frame headings.
+        compass_offset_rad: the raw compass reading of a robot facing the
+            field's +x axis (magnetic north to field x). The hardware driver
+            turns raw readings into world-frame headings as
+            ``wrap(raw − compass_offset_rad)``; the controller itself never
+            uses it.
     """
 
     wheel_angles_deg: tuple[float, ...] = (60.0, 135.0, 225.0, 300.0)
@@ -172,7 +174,9 @@ class EstimatorConfig:
             compass readings, accept the next one (recover from a wrong start).
         compass_current_sensitivity_rad_per_a: Kalman: extra compass σ per
             ampere of total motor current, since motor currents disturb the
-            field the compass sees (≈ 1.9° per µT on a 30 µT field).
+            field the compass sees: ≈ 0.3 µT per A at the compass (1 µT at
+            ≈ 3.3 A, DESIGN.md §4) on a 30 µT horizontal field is
+            atan(0.3/30) ≈ 0.57° per A. Calibrate on the robot.
         compass_current_limit_a: Kalman: above this total motor current the
             compass reading is not used at all.
     """
@@ -192,7 +196,7 @@ class EstimatorConfig:
     compass_noise_rad: float = 1.5 * _DEG
     compass_gate_sigma: float = 4.0
     compass_reacquire_count: int = 40
-    compass_current_sensitivity_rad_per_a: float = 0.3 * _DEG
+    compass_current_sensitivity_rad_per_a: float = 0.57 * _DEG
     compass_current_limit_a: float = 15.0
 
     def __post_init__(self) -> None:

@@ -61,11 +61,16 @@ class MotionCommand:
             (π itself, 3π/2, 2π, ...) is a target on the controller's
             unwrapped heading, so ``2π`` from a start at 0 turns once
             counter-clockwise instead of standing still.
+        heading_unwrapped: True makes ``heading_rad`` a target on the
+            controller's unwrapped heading whatever its value (the unwrapped
+            heading starts at the reset heading and counts whole turns), for
+            scripted turns that must go a given way even near ±180°.
     """
 
     vx_mps: float
     vy_mps: float
     heading_rad: float
+    heading_unwrapped: bool = False
 
 
 @dataclass(frozen=True, slots=True)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from sim2d.ball import BallParams
+from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams
 from sim2d.robot import ChassisParams
 
 DRIBBLER_HALF_WIDTH_M = 0.035
@@ -27,7 +27,8 @@ def actuate_ball(chassis: ChassisParams, ball: BallParams, robot_xy: tuple[float
     of touching the flat front and within ±``DRIBBLER_HALF_WIDTH_M`` sideways.
 
     * Kick (flat): the ball leaves at the robot's velocity plus
-      ``kick_speed_mps`` along the heading, without spin (so it slides first).
+      ``kick_speed_mps`` along the heading, capped at the rules' 6.5 m/s,
+      without spin (so it slides first); the robot recoils.
     * Dribbler: a critically damped spring (``DRIBBLER_NATURAL_HZ``) pulls
       the ball to the dribbler point, the force capped at
       ``DRIBBLER_MAX_FORCE_N``; the reaction acts on the robot (momentum kept);
@@ -50,10 +51,16 @@ def actuate_ball(chassis: ChassisParams, ball: BallParams, robot_xy: tuple[float
     vrx, vry, wr = float(robot_velocity[0]), float(robot_velocity[1]), float(robot_velocity[2])
     if kick_speed_mps > 0.0:
         before = ball_velocity.copy()
-        ball_velocity[0] = vrx + kick_speed_mps * c
-        ball_velocity[1] = vry + kick_speed_mps * s
+        vx, vy = vrx + kick_speed_mps * c, vry + kick_speed_mps * s
+        speed = math.hypot(vx, vy)
+        if speed > MAX_BALL_SPEED_MPS:  # the rules cap the ball's speed, not the kick's
+            vx, vy = vx * MAX_BALL_SPEED_MPS / speed, vy * MAX_BALL_SPEED_MPS / speed
+        ball_velocity[0], ball_velocity[1] = vx, vy
         ball_spin[:] = 0.0
-        return ball.mass_kg * float(np.hypot(*(ball_velocity - before)))
+        dp = ball.mass_kg * (ball_velocity - before)
+        robot_velocity[0] -= dp[0] / chassis.mass_kg  # recoil: momentum is kept
+        robot_velocity[1] -= dp[1] / chassis.mass_kg
+        return float(np.hypot(dp[0], dp[1]))
     if dribbler_on:
         hold = front + ball.radius_m
         px, py = robot_xy[0] + hold * c, robot_xy[1] + hold * s

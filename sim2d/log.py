@@ -11,7 +11,7 @@ from sim2d.clock import BASE_RATE_HZ
 
 def log_width(wheel_count: int) -> int:
     """Columns of one log row for a robot with ``wheel_count`` wheels."""
-    return 6 + 5 * wheel_count + 9
+    return 15 + 4 * wheel_count
 
 
 @dataclass(frozen=True)

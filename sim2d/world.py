@@ -46,7 +46,13 @@ from robot_ctrl.runtime import ControlLoop
 from sim2d import kernels
 from sim2d.actuators import actuate_ball
 from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams, BallState
-from sim2d.clock import BASE_RATE_HZ, COMPASS_PERIOD_TICKS, CONTROL_PERIOD_TICKS, Periodic
+from sim2d.clock import (
+    BASE_RATE_HZ,
+    COMPASS_PERIOD_TICKS,
+    CONTROL_PERIOD_TICKS,
+    Periodic,
+    ticks_for,
+)
 from sim2d.events import Event
 from sim2d.field import Field
 from sim2d.hardware import SimHardware, SimRadio
@@ -179,7 +185,7 @@ class World:
             seg.elasticity = 1.0  # the other body's restitution decides (pymunk multiplies)
             seg.friction = 0.3
             space.add(seg)
-        self._names[static.id] = "wall"
+        self._names[static.id] = "wall"  # rebuilt in __setstate__ (ids are addresses)
 
         self._ball_body: pymunk.Body | None = None
         self._ball_spin = np.zeros((1, 2))
@@ -236,7 +242,7 @@ class World:
         chassis = spec.chassis
         body = pymunk.Body(chassis.mass_kg, chassis.yaw_inertia_kgm2)
         body.position = (float(x_m), float(y_m))
-        body.angle = float(theta_rad)
+        body.angle = wrap(float(theta_rad))  # the controller's unwrapped origin too
         shape = pymunk.Poly(body, chassis_outline(chassis))
         shape.elasticity = chassis.elasticity
         shape.friction = chassis.friction
@@ -398,8 +404,19 @@ class World:
     # ---------------------------------------------------------- snapshotting
 
     def snapshot(self) -> bytes:
-        """The complete state as bytes; :meth:`restore` gives an identical world back."""
-        return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
+        """The complete state as bytes; :meth:`restore` gives an identical world back.
+
+        Everything attached to the world is part of its state: periodic
+        callbacks must be picklable (module-level functions or methods of
+        picklable objects, not lambdas), and a camera writing video files
+        cannot be snapshot.
+        """
+        try:
+            return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
+        except (pickle.PicklingError, TypeError, AttributeError) as exc:
+            names = ", ".join(getattr(cb, "__qualname__", repr(cb)) for _, cb in self._periodic)
+            raise ValueError(f"snapshot: the world holds something that cannot be pickled "
+                             f"({exc}); periodic callbacks: {names or 'none'}") from None
 
     @staticmethod
     def restore(snapshot: bytes) -> World:
@@ -417,6 +434,12 @@ class World:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
+        # pymunk body ids are addresses: new ones after unpickling.
+        self._names = {self.space.static_body.id: "wall"}
+        for r in self._robots:
+            self._names[r.body.id] = r.name
+        if self._ball_body is not None:
+            self._names[self._ball_body.id] = "ball"
         if self._started:
             self._buf_get = pmb.Buffer()
             self._buf_set = pmb.Buffer()
@@ -428,7 +451,7 @@ class World:
         """Advance by ``seconds`` of simulated time (rounded to whole ticks)."""
         if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds >= 0):
             raise ValueError(f"seconds: must be finite and >= 0, got {seconds!r}")
-        self.step(round(seconds * BASE_RATE_HZ))
+        self.step(ticks_for(seconds))
 
     def run_until(self, tick: int) -> None:
         """Advance until the clock reads ``tick``."""
@@ -471,8 +494,6 @@ class World:
             self._compass = CompassModel(suite.compass, n, np.random.default_rng(self._ss_compass))
             self._encoders = EncoderBank(suite.encoders, n, nw)
             self._encoders.reset(self._wheel[:, :, 1])
-            self._compass_offset = np.array([r.config.robot.compass_offset_rad
-                                             for r in self._robots])
         self._log_width = log_width(nw)
         self._log_blocks: list[np.ndarray] = []
         self._log_pos = np.zeros((n, 2))
@@ -482,9 +503,13 @@ class World:
         self._true_rate = np.zeros(n)
         self._current = np.zeros(n)
         if n:
+            # The robot's driver converts counts with the values it was configured
+            # with (RobotParams), not the simulator's true encoder and gear.
+            believed_counts = np.array([r.config.robot.encoder_counts_per_rev
+                                        * r.config.robot.gear_ratio for r in self._robots])
             self._speed_per_count = (counts_to_speed_mps(
-                np.ones((n, nw)), 1.0, self._encoders.counts_per_wheel_rev,
-                CONTROL_PERIOD_TICKS * DT_S) * self._nominal_radius[:, None])
+                np.ones((n, nw)), 1.0, 1.0, CONTROL_PERIOD_TICKS * DT_S)
+                * (self._nominal_radius / believed_counts)[:, None])
         self._buf_get = pmb.Buffer()
         self._buf_set = pmb.Buffer()
         self._layout_bodies()
@@ -591,7 +616,9 @@ class World:
         gyro = self._gyro.sample(true_rate)
         compass_l = None
         if k % COMPASS_PERIOD_TICKS == 0:
-            compass = self._compass.sample(self._angle, current) + self._compass_offset
+            # The compass model already reports the world-frame heading the robot's
+            # driver computes from the raw reading (raw − compass_offset_rad).
+            compass = self._compass.sample(self._angle, current)
             compass_l = [wrap(c) for c in compass.tolist()]
         now_s = k / BASE_RATE_HZ
         speeds_l = speeds.tolist()
@@ -615,7 +642,7 @@ class World:
     def _append_log(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
                     compass: list[float] | None, current: np.ndarray) -> None:
         """One control period's row for every robot (see :class:`RobotLog`)."""
-        block = np.empty((self._n, self._log_width))
+        block = np.zeros((self._n, self._log_width))
         if compass is None:
             self._log_compass.fill(np.nan)
         else:

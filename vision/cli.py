@@ -360,7 +360,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     track.add_argument("--robot-height", type=_nonneg_float, default=0.14, metavar="M",
                        help="height of the marker plane above the floor, m (default 0.14)")
     track.add_argument("--colors", default=None, metavar="PROFILE.yaml",
-                       help="colour profile (default: the built-in one)")
+                       help="colour profile YAML (default: calibrated automatically from "
+                            "the first frame; pass one saved from a frame with robots when "
+                            "the video starts empty)")
     track.add_argument("--undistort", choices=("points", "frame"), default="points",
                        help="undistort blob centres (points, the default) or whole frames "
                             "(frame)")

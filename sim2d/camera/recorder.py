@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import csv
-import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
@@ -14,21 +11,7 @@ import numpy as np
 from sim2d.camera.model import CameraParams
 from sim2d.camera.render import BallView, FrameRenderer, RobotView
 from sim2d.clock import BASE_RATE_HZ
-
-TRUTH_HEADER: tuple[str, ...] = ("frame", "t_s", "team", "robot_id", "x_m", "y_m", "theta_rad")
-
-
-@dataclass(frozen=True, slots=True)
-class TruthRow:
-    """The true pose of one robot at one frame (world frame, marker plane centre)."""
-
-    frame: int
-    t_s: float
-    team: str
-    robot_id: int
-    x_m: float
-    y_m: float
-    theta_rad: float
+from vision.io import TruthRow, write_truth_csv
 
 
 class CameraRecorder:
@@ -48,8 +31,8 @@ class CameraRecorder:
         seed: seeds the camera's imperfections.
         mp4: also write the viewing copy.
         renderer: reuse a renderer built for ``params`` and the world's field
-            (building one takes ≈ 0.5 s); its per-frame noise is reseeded with
-            ``seed``.
+            (building one takes ≈ 0.5 s); this recorder draws its own per-frame
+            noise from ``seed``, so sharing a renderer keeps runs reproducible.
 
     ``enabled = False`` pauses the camera (no frames, no truth rows) while the
     world runs on, e.g. between the measurement windows of an experiment.
@@ -68,10 +51,10 @@ class CameraRecorder:
                                      imperfections=self.params.imperfections, seed=seed)
         elif renderer.calibration != self.calibration:
             raise ValueError("renderer: built for another camera than params")
-        else:
-            renderer.reseed_frames(seed)
         self.renderer = renderer
+        self._frame_rng = np.random.default_rng([seed, 1])
         self.enabled = True
+        self._checked_geometry = False
         self.on_frame = on_frame
         self.truth: list[TruthRow] = []
         self.frames = 0
@@ -85,6 +68,8 @@ class CameraRecorder:
                 writer = cv2.VideoWriter(str(self.out_dir / name), cv2.VideoWriter_fourcc(*fourcc),
                                          self.params.fps, size)
                 if not writer.isOpened():
+                    for opened in self._writers:
+                        opened.release()
                     raise OSError(f"{self.out_dir / name}: cannot open a {fourcc} video writer")
                 self._writers.append(writer)
         world.add_periodic(self.params.period_ticks, self.capture)  # type: ignore[attr-defined]
@@ -105,12 +90,28 @@ class CameraRecorder:
         ball = w.ball_truth()  # type: ignore[attr-defined]
         if ball is not None:
             balls.append(BallView(ball.x_m, ball.y_m))
-        frame = self.renderer.render(robots, balls)
+        if not self._checked_geometry:
+            self._check_geometry(w)
+        frame = self.renderer.render(robots, balls, rng=self._frame_rng)
         for writer in self._writers:
             writer.write(frame)
         if self.on_frame is not None:
             self.on_frame(self.frames, t_s, frame)
         self.frames += 1
+
+    def _check_geometry(self, world: object) -> None:
+        """The renderer draws one chassis shape at one marker height: every robot must
+        match it, or the frames would silently show the wrong markers."""
+        r = self.renderer
+        for team, rid in world.robots():  # type: ignore[attr-defined]
+            chassis = world.robot_spec(team, rid).chassis  # type: ignore[attr-defined]
+            if (chassis.radius_m, chassis.front_flat_m) != (r.chassis.radius_m,
+                                                              r.chassis.front_flat_m) or (
+                    abs(chassis.height_m - r.robot_height_m) > 1e-9):
+                raise ValueError(f"robot {team}/{rid}: its chassis (radius, flat front, height) "
+                                 "differs from the camera renderer's; build a FrameRenderer "
+                                 "with that chassis and height")
+        self._checked_geometry = True
 
     def close(self) -> None:
         """Finish the videos; write truth.csv and calibration.yaml (when writing files)."""
@@ -118,15 +119,5 @@ class CameraRecorder:
             writer.release()
         self._writers = []
         if self.out_dir is not None:
-            write_truth_csv(self.out_dir / "truth.csv", self.truth)
+            write_truth_csv(self.out_dir / "truth.csv", self.truth)  # vision.io owns the format
             self.calibration.save(self.out_dir / "calibration.yaml")
-
-
-def write_truth_csv(path: str | Path, rows: list[TruthRow]) -> None:
-    """``frame,t_s,team,robot_id,x_m,y_m,theta_rad``, one row per robot per frame."""
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        out = csv.writer(fh)
-        out.writerow(TRUTH_HEADER)
-        for r in rows:
-            out.writerow((r.frame, f"{r.t_s:.6f}", r.team, r.robot_id, f"{r.x_m:.6f}",
-                          f"{r.y_m:.6f}", f"{math.remainder(r.theta_rad, 2 * math.pi):.6f}"))

@@ -174,14 +174,6 @@ class FrameRenderer:
             bank.append((np.clip(n, 0, 255).astype(np.uint8), np.clip(-n, 0, 255).astype(np.uint8)))
         return bank
 
-    def reseed_frames(self, seed: int) -> None:
-        """Restart the per-frame randomness (which noise frame is added) from ``seed``.
-
-        The scene's static imperfections (light, shades, noise bank) stay: they
-        belong to the camera. Lets one renderer serve many seeded trials.
-        """
-        self._frame_rng = np.random.default_rng([seed, 1])
-
     # ---------------------------------------------------------------- per frame
 
     def _dots(self, team: str, robot_id: int) -> np.ndarray:
@@ -207,8 +199,13 @@ class FrameRenderer:
         return u0, v0, u1, v1
 
     def render(self, robots: tuple[RobotView, ...] | list[RobotView] = (),
-               balls: tuple[BallView, ...] | list[BallView] = ()) -> np.ndarray:
-        """One frame (BGR uint8, height × width × 3) of the scene."""
+               balls: tuple[BallView, ...] | list[BallView] = (),
+               rng: np.random.Generator | None = None) -> np.ndarray:
+        """One frame (BGR uint8, height × width × 3) of the scene.
+
+        ``rng`` draws the frame's sensor noise (default: the renderer's own
+        generator); callers sharing one renderer pass their own for determinism.
+        """
         frame = self.background.copy()
         boxes = []
         ch = self.chassis
@@ -240,7 +237,8 @@ class FrameRenderer:
                 roi = frame[v0:v1, u0:u1]
                 roi[:] = cv2.GaussianBlur(roi, (0, 0), sigma, borderType=cv2.BORDER_REPLICATE)
         if self._noise:
-            pos, neg = self._noise[int(self._frame_rng.integers(len(self._noise)))]
+            gen = rng if rng is not None else self._frame_rng
+            pos, neg = self._noise[int(gen.integers(len(self._noise)))]
             cv2.add(frame, pos, dst=frame)
             cv2.subtract(frame, neg, dst=frame)
         return frame

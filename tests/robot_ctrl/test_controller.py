@@ -129,3 +129,12 @@ def test_reset_holds_the_given_heading():
     plant = KinematicPlant(_ctrl("kalman"), heading_rad=1.0)
     plant.run(MotionCommand(0.0, 0.0, 1.0), 1.0)
     assert abs(heading_error_deg(plant.theta, 1.0)) < 0.1
+
+
+def test_explicit_unwrapped_target_turns_counter_clockwise_near_180():
+    # From a start just below 0, "start + π" lies inside [-π, π): as a plain target the
+    # shortest way is ambiguous (error exactly ±π); flagged unwrapped it turns CCW.
+    plant = KinematicPlant(_ctrl(), heading_rad=-0.001)
+    start = plant.ctrl.heading_unwrapped_rad
+    plant.run(MotionCommand(0.0, 0.0, start + math.pi, heading_unwrapped=True), 3.0)
+    assert math.degrees(plant.theta_unwrapped - start) == pytest.approx(180.0, abs=0.3)

@@ -92,3 +92,21 @@ def test_bad_ball_input():
         w.add_ball(1.0, 0.0)
     with pytest.raises(ValueError, match="radius_m"):
         BallParams(radius_m=0.0)
+
+
+def test_kick_from_a_moving_robot_stays_within_the_rules_and_recoils():
+    w = World(Field.lab(), seed=0)
+    w.add_robot("blue", 0, -2.0, 0.0, 0.0, perfect=True)
+    w.add_ball(-2.0 + 0.055 + 0.0215 + 0.002, 0.0)
+    w.dribble("blue", 0, True)
+    w.command("blue", 0, MotionCommand(0.0, 2.0, 0.0))
+    w.run_for(1.0)
+    w.dribble("blue", 0, False)
+    robot_vx = w.robot_velocity("blue", 0)[0]
+    assert robot_vx > 1.5
+    w.kick("blue", 0, 6.5)
+    w.step(2)
+    assert _speed(w) == pytest.approx(6.5, abs=0.05)   # the ball's speed is capped, not the kick
+    assert [e.kind for e in w.events].count("kick") == 1
+    kick = next(e for e in w.events if e.kind == "kick")
+    assert kick.impulse_ns == pytest.approx(0.046 * (6.5 - robot_vx), rel=0.1)

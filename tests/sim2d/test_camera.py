@@ -32,7 +32,7 @@ def test_default_camera_sees_the_whole_lab_floor():
 def test_parallax_moves_a_corner_robot_top_by_pixels():
     calib = CameraParams().calibration()
     floor, top = calib.project(np.array([[2.3, 1.3, 0.0], [2.3, 1.3, 0.14]]))
-    assert np.hypot(*(top - floor)) > 6.0  # ≈ 5 cm on the floor
+    assert np.hypot(*(top - floor)) > 9.0  # ≈ 10 px, ≈ 10 cm on the floor
 
 
 def test_one_frame_every_14_ticks_and_truth_rows(tmp_path):

@@ -223,3 +223,43 @@ def test_duplicates_overlaps_unknowns_and_bad_commands():
     assert w.robot_controller("blue", 0).command == before
     with pytest.raises(ValueError, match="seed"):
         World(Field.lab(), seed=-1)
+
+
+def test_compass_offset_is_the_drivers_business_not_a_turn():
+    # A configured compass offset must not make the robot turn: the simulated driver
+    # hands the controller world-frame headings.
+    cfg = ControllerConfig(robot=RobotParams(compass_offset_rad=0.3))
+    w = World(Field.lab(), seed=1, sensors=SensorSuite.ideal())
+    w.add_robot("blue", 0, 0.0, 0.0, 0.0, perfect=True, config=cfg)
+    w.command("blue", 0, MotionCommand(0.0, 0.0, 0.0))
+    w.run_for(10.0)
+    assert abs(w.robot_truth("blue", 0).theta_rad) < math.radians(0.2)
+    compass = w.robot_log("blue", 0).compass_rad
+    assert abs(np.nanmean(compass)) < math.radians(0.2)
+
+
+def test_restored_world_keeps_event_names_and_logs():
+    w = _world(seed=8, x_m=-0.4)
+    w.add_ball(0.2, 0.0)
+    w.command("blue", 0, MotionCommand(0.0, 1.0, 0.0))
+    w.run_for(0.2)
+    copy = World.restore(w.snapshot())
+    for world in (w, copy):
+        world.run_for(0.8)
+    assert copy.events == w.events
+    assert any({"ball", "blue/0"} == {e.body_a, e.body_b} for e in copy.events)
+    a, b = w.robot_log("blue", 0), copy.robot_log("blue", 0)
+    assert np.array_equal(a.x_m, b.x_m) and np.array_equal(a.voltages_v, b.voltages_v)
+
+
+def test_snapshot_refuses_a_lambda_callback_with_a_clear_error():
+    w = _world()
+    w.add_periodic(14, lambda world: None)
+    with pytest.raises(ValueError, match="snapshot"):
+        w.snapshot()
+
+
+def test_unwrapped_start_heading_gives_consistent_origins():
+    w = _world(theta_rad=2 * math.pi + 0.1)
+    assert w.robot_heading_unwrapped("blue", 0) == pytest.approx(0.1)
+    assert w.robot_controller("blue", 0).heading_unwrapped_rad == pytest.approx(0.1)
