@@ -25,6 +25,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from vision.filestorage import open_for_reading, open_for_writing
+
 REQUIRED_KEYS: tuple[str, ...] = ("image_width", "image_height", "camera_matrix",
                                   "dist_coeffs", "rvec", "tvec")
 
@@ -202,9 +204,7 @@ class CameraCalibration:
 
     def save(self, path: str | Path) -> None:
         """Write the OpenCV FileStorage YAML of DESIGN.md §6."""
-        fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
-        if not fs.isOpened():
-            raise OSError(f"{path}: cannot write")
+        fs = open_for_writing(path)
         fs.write("image_width", self.image_width)
         fs.write("image_height", self.image_height)
         fs.write("camera_matrix", self.K)
@@ -216,15 +216,7 @@ class CameraCalibration:
     @classmethod
     def load(cls, path: str | Path) -> CameraCalibration:
         """Read the YAML; a missing key raises CalibrationError naming it."""
-        p = Path(path)
-        if not p.is_file():
-            raise OSError(f"{path}: no such file")
-        try:
-            fs = cv2.FileStorage(str(p), cv2.FILE_STORAGE_READ)
-        except cv2.error as exc:
-            raise CalibrationError(f"{path}: not a calibration file ({exc.msg.strip()})") from None
-        if not fs.isOpened():
-            raise CalibrationError(f"{path}: not a calibration file")
+        fs = open_for_reading(path, "calibration file", CalibrationError)
         values = {}
         for key in REQUIRED_KEYS:
             node = fs.getNode(key)

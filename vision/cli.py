@@ -10,7 +10,6 @@ file, the key or the sizes.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 import time
@@ -20,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from vision.calibration import CalibrationError, CameraCalibration
-from vision.io import MediaError, PoseRow
+from vision.io import MediaError, PoseRow, read_table
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -117,26 +116,16 @@ def read_field_points(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """World points (N, 3), m, and their pixels (N, 2) from a CSV with columns
     ``x_m,y_m,z_m,pixel_x,pixel_y``; ValueError naming the file and the column or line."""
     world, pixels = [], []
-    with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.DictReader(f)
-        header = {h.strip() for h in (reader.fieldnames or [])}
-        for name in FIELD_POINT_COLUMNS:
-            if name not in header:
-                raise ValueError(f"{path}: missing column '{name}' (header must be "
-                                 f"{','.join(FIELD_POINT_COLUMNS)})")
-        for record in reader:
-            row = {k.strip(): (v or "").strip() for k, v in record.items() if k is not None}
-            if not any(row.values()):
-                continue
-            try:
-                values = [float(row[name]) for name in FIELD_POINT_COLUMNS]
-            except ValueError:
-                raise ValueError(f"{path}:{reader.line_num}: expected numbers in "
-                                 f"{','.join(FIELD_POINT_COLUMNS)}") from None
-            if not all(math.isfinite(v) for v in values):
-                raise ValueError(f"{path}:{reader.line_num}: values must be finite")
-            world.append(values[:3])
-            pixels.append(values[3:])
+    for line, row in read_table(path, FIELD_POINT_COLUMNS):
+        try:
+            values = [float(row[name]) for name in FIELD_POINT_COLUMNS]
+        except ValueError:
+            raise ValueError(f"{path}:{line}: expected numbers in "
+                             f"{','.join(FIELD_POINT_COLUMNS)}") from None
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"{path}:{line}: values must be finite")
+        world.append(values[:3])
+        pixels.append(values[3:])
     return np.array(world, dtype=np.float64).reshape(-1, 3), np.array(
         pixels, dtype=np.float64).reshape(-1, 2)
 

@@ -53,6 +53,7 @@ import cv2
 import numpy as np
 
 from vision.color_lut import build_lut, lookup
+from vision.filestorage import open_for_reading, open_for_writing
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DISTANCE_M, CORNER_DOT_RADIUS_M
 
 COLOR_NAMES: tuple[str, ...] = ("blue", "yellow", "pink", "green", "orange")
@@ -140,9 +141,7 @@ class ColorProfile:
 
     def save(self, path: str | Path) -> None:
         """Write OpenCV FileStorage YAML: one map per colour with h/s/v min/max."""
-        fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
-        if not fs.isOpened():
-            raise OSError(f"{path}: cannot write")
+        fs = open_for_writing(path)
         fs.write("color_space", "OpenCV HSV 8-bit (H 0-179, S 0-255, V 0-255)")
         for color in COLOR_NAMES:
             rng = self.range_of(color)
@@ -155,15 +154,7 @@ class ColorProfile:
     @classmethod
     def load(cls, path: str | Path) -> ColorProfile:
         """Read a profile written by :meth:`save`; a missing key raises ColorProfileError."""
-        p = Path(path)
-        if not p.is_file():
-            raise OSError(f"{path}: no such file")
-        try:
-            fs = cv2.FileStorage(str(p), cv2.FILE_STORAGE_READ)
-        except cv2.error as exc:
-            raise ColorProfileError(f"{path}: not a colour profile ({exc.msg.strip()})") from None
-        if not fs.isOpened():
-            raise ColorProfileError(f"{path}: not a colour profile")
+        fs = open_for_reading(path, "colour profile", ColorProfileError)
         try:
             ranges = {}
             for color in COLOR_NAMES:

@@ -223,7 +223,9 @@ def write_truth_csv(path: str | Path, rows: Iterable[TruthRow]) -> int:
     return n
 
 
-def _read_table(path: str | Path, columns: tuple[str, ...]) -> Iterator[tuple[int, dict[str, str]]]:
+def read_table(path: str | Path, columns: tuple[str, ...]) -> Iterator[tuple[int, dict[str, str]]]:
+    """Rows of a CSV file with (at least) ``columns``: (line number, stripped cells),
+    blank lines skipped; ValueError naming the file and a missing column."""
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.DictReader(f)
         header = reader.fieldnames
@@ -279,7 +281,7 @@ def _parse_truth(path: str | Path, line: int, record: dict[str, str]) -> TruthRo
 def read_poses_csv(path: str | Path) -> tuple[PoseRow, ...]:
     """Rows of a pose CSV; ValueError naming the file and the missing column or bad cell."""
     rows = []
-    for line, record in _read_table(path, POSE_COLUMNS):
+    for line, record in read_table(path, POSE_COLUMNS):
         t = _parse_truth(path, line, record)
         rows.append(PoseRow(t.frame, t.t_s, t.team, t.robot_id, t.x_m, t.y_m, t.theta_rad,
                             _parse_float(path, line, record, "confidence")))
@@ -289,4 +291,4 @@ def read_poses_csv(path: str | Path) -> tuple[PoseRow, ...]:
 def read_truth_csv(path: str | Path) -> tuple[TruthRow, ...]:
     """Rows of a truth CSV; ValueError naming the file and the missing column or bad cell."""
     return tuple(_parse_truth(path, line, record)
-                 for line, record in _read_table(path, TRUTH_COLUMNS))
+                 for line, record in read_table(path, TRUTH_COLUMNS))
