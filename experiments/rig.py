@@ -53,6 +53,22 @@ class PoseMeasurement:
     heading_rms_rad: float
 
 
+@dataclass(frozen=True)
+class PoseSeries:
+    """A robot's pose at every camera frame of a window.
+
+    Attributes:
+        t_s: frame times, s.
+        truth: (x_m, y_m, theta_rad) per frame.
+        vision: (x_m, y_m, theta_rad) per frame, NaN where vision did not find
+            the robot (all NaN without vision).
+    """
+
+    t_s: tuple[float, ...]
+    truth: tuple[tuple[float, float, float], ...]
+    vision: tuple[tuple[float, float, float], ...]
+
+
 def _circular_mean(angles: list[float]) -> float:
     return math.atan2(sum(math.sin(a) for a in angles), sum(math.cos(a) for a in angles))
 
@@ -90,11 +106,16 @@ class VisionRig:
         self._seen: list[tuple[float, float, float]] = []
         self._truth: list[tuple[float, float, float]] = []
         self._pairs: list[tuple[float, float]] = []
+        self._times: list[float] = []
+        self._series: list[tuple[float, float, float]] = []
 
     def _sample_truth(self, world: World) -> None:
         if self._active and self._target is not None:
             truth = world.robot_truth(*self._target)
             self._truth.append((truth.x_m, truth.y_m, truth.theta_rad))
+            self._times.append(world.time_s)
+            nan = float("nan")
+            self._series.append((nan, nan, nan))
 
     def _on_frame(self, index: int, t_s: float, frame: np.ndarray) -> None:
         if self._target is None or self.pipeline is None:
@@ -102,8 +123,12 @@ class VisionRig:
         team, rid = self._target
         truth = self.world.robot_truth(team, rid)
         self._truth.append((truth.x_m, truth.y_m, truth.theta_rad))
+        self._times.append(t_s)
         found = [d for d in self.pipeline.process(frame, index, t_s).robots
                  if d.team == team and d.robot_id == rid and d.theta_rad is not None]
+        nan = float("nan")
+        self._series.append((found[0].x_m, found[0].y_m, found[0].theta_rad)
+                            if len(found) == 1 else (nan, nan, nan))
         if len(found) == 1:
             d = found[0]
             self._seen.append((d.x_m, d.y_m, d.theta_rad))
@@ -112,8 +137,18 @@ class VisionRig:
 
     def measure(self, team: str, robot_id: int, seconds: float) -> PoseMeasurement:
         """Run the world for ``seconds`` with the camera on and average the robot's pose."""
+        self._run_window(team, robot_id, seconds)
+        return self._summary()
+
+    def track(self, team: str, robot_id: int, seconds: float) -> PoseSeries:
+        """Run the world for ``seconds`` with the camera on; the pose at every frame."""
+        self._run_window(team, robot_id, seconds)
+        return PoseSeries(tuple(self._times), tuple(self._truth), tuple(self._series))
+
+    def _run_window(self, team: str, robot_id: int, seconds: float) -> None:
         self._target = (team, robot_id)
         self._seen, self._truth, self._pairs = [], [], []
+        self._times, self._series = [], []
         self._active = True
         if self.recorder is not None:
             self.recorder.enabled = True
@@ -124,6 +159,8 @@ class VisionRig:
                 self.recorder.enabled = False
             self._active = False
             self._target = None
+
+    def _summary(self) -> PoseMeasurement:
         nan = float("nan")
         truth = np.array(self._truth) if self._truth else np.full((1, 3), nan)
         seen = self._seen
