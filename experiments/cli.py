@@ -110,6 +110,23 @@ def _cmd_bench_vision(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from experiments.reproduce import ReproduceConfig, default_jobs, format_tables, reproduce
+
+    jobs = args.jobs if args.jobs is not None else default_jobs()
+    if jobs < 1:
+        print("smallsize reproduce: --jobs must be >= 1", file=sys.stderr)
+        return 2
+    cfg = ReproduceConfig(quick=args.quick, seed=args.seed, jobs=jobs, out_dir=Path(args.out))
+    doc = reproduce(cfg, progress=not args.no_progress)
+    print(format_tables(doc))
+    print(f"\nwrote {cfg.out_dir}/results.json and CSVs ({doc['wall_time_s']:.0f} s, "
+          f"{jobs} job(s))")
+    return 0
+
+
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
@@ -158,6 +175,15 @@ def build_parser() -> argparse.ArgumentParser:
     vis = bench_sub.add_parser("vision", help="vision pipeline frames per second")
     vis.add_argument("--json", action="store_true", help="print JSON")
     vis.set_defaults(func=_cmd_bench_vision)
+
+    rep = sub.add_parser("reproduce", help="the paper's experiments with and without fusion, "
+                         "measured by the simulated camera (Experiments 1 and 2 so far)")
+    rep.add_argument("--quick", action="store_true", help="3 trials per cell, 30 s straight run")
+    rep.add_argument("--out", default="out/reproduce", help="output folder")
+    rep.add_argument("--seed", type=int, default=1, help="base seed")
+    rep.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    rep.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    rep.set_defaults(func=_cmd_reproduce)
 
     simp = sub.add_parser("sim", help="simulator scenarios")
     sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")

@@ -1,0 +1,218 @@
+"""`smallsize reproduce`: the paper's experiments with and without fusion, measured by the camera.
+
+Experiment 1 (Table 1): rotate in place by 90/180/270/360°, ``trials`` trials
+per angle, for each estimator; trial k of every angle and mode uses seed
+``seed + k`` (the same as-built robot and sensors for every estimator, so the
+modes are compared on equal robots). Experiment 2 (Fig. 4): the straight run,
+seed ``seed``. Trials run in parallel processes; results are ordered by the
+trial list, so a seed gives the same results whatever ``jobs``.
+
+Not yet here (issue 5 continues): the slip experiment, figures, the K sweep,
+kinematic and compass calibration.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
+from experiments.rotation import RotationTrial, run_rotation_trial, summarise
+from experiments.straight import StraightTrial, run_straight_trial
+from robot_ctrl.estimators import MODES
+
+
+@dataclass(frozen=True)
+class ReproduceConfig:
+    """What to run.
+
+    Attributes:
+        quick: 3 rotation trials per cell and a 30 s straight run (else 10 and 80 s).
+        seed: base seed.
+        jobs: worker processes (≥ 1).
+        out_dir: where results.json and the CSVs go.
+        trials: rotation trials per angle and mode (None: 3 quick, else 10).
+        straight_s: length of the straight run, s (None: 30 quick, else 80).
+    """
+
+    quick: bool = False
+    seed: int = 1
+    jobs: int = 1
+    out_dir: Path = Path("out/reproduce")
+    trials: int | None = None
+    straight_s: float | None = None
+
+    @property
+    def rotation_trials(self) -> int:
+        """Rotation trials per angle and mode."""
+        if self.trials is not None:
+            return self.trials
+        return 3 if self.quick else 10
+
+    @property
+    def straight_seconds(self) -> float:
+        """Length of the straight run, s."""
+        if self.straight_s is not None:
+            return self.straight_s
+        return 30.0 if self.quick else 80.0
+
+
+def _run(spec: tuple) -> RotationTrial | StraightTrial:
+    kind = spec[0]
+    if kind == "rotation":
+        _, target, mode, seed = spec
+        return run_rotation_trial(target, mode, seed, vision=True)
+    _, mode, seed, seconds = spec
+    return run_straight_trial(mode, seed, seconds, vision=True)
+
+
+def _specs(cfg: ReproduceConfig) -> list[tuple]:
+    specs: list[tuple] = [("straight", mode, cfg.seed, cfg.straight_seconds) for mode in MODES]
+    specs += [("rotation", target, mode, cfg.seed + k) for target in TABLE1_TARGETS_DEG
+              for mode in MODES for k in range(cfg.rotation_trials)]
+    return specs
+
+
+def run_all(cfg: ReproduceConfig, progress: bool = True) -> list[RotationTrial | StraightTrial]:
+    """Run every trial (in ``cfg.jobs`` processes), in trial-list order."""
+    specs = _specs(cfg)
+    bar = tqdm(total=len(specs), desc="trials", unit="trial", file=sys.stderr,
+               disable=not progress)
+    results: list = []
+    try:
+        if cfg.jobs <= 1:
+            for spec in specs:
+                results.append(_run(spec))
+                bar.update(1)
+        else:
+            with ProcessPoolExecutor(max_workers=cfg.jobs) as pool:
+                for result in pool.map(_run, specs, chunksize=1):
+                    results.append(result)
+                    bar.update(1)
+    finally:
+        bar.close()
+    return results
+
+
+def _finite(values: list[float]) -> np.ndarray:
+    a = np.array(values, dtype=np.float64)
+    return a[np.isfinite(a)]
+
+
+def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> dict:
+    """The results.json document (schema of issue 5; ``slip`` still empty)."""
+    rotation = [r for r in results if isinstance(r, RotationTrial)]
+    straight = [r for r in results if isinstance(r, StraightTrial)]
+    rot_rows = []
+    for target in TABLE1_TARGETS_DEG:
+        for mode in MODES:
+            cell = [r for r in rotation if r.target_deg == target and r.mode == mode]
+            seen, truth = summarise(cell, vision=True), summarise(cell)
+            rot_rows.append({"target_deg": target, "mode": mode, "trials": seen.trials,
+                             "mean_error_deg": seen.mean_error_deg,
+                             "mean_abs_error_deg": seen.mean_abs_error_deg,
+                             "std_error_deg": seen.std_error_deg,
+                             "truth_mean_error_deg": truth.mean_error_deg})
+    st_rows = [{"mode": s.mode, "max_abs_heading_error_deg": s.max_abs_heading_error_deg,
+                "max_lateral_m": s.max_lateral_m,
+                "truth_max_abs_heading_error_deg": s.truth_max_abs_heading_error_deg,
+                "truth_max_lateral_m": s.truth_max_lateral_m} for s in straight]
+    # Vision against truth, per frame, over the straight runs.
+    dpos, dhead = [], []
+    for s in straight:
+        dpos += list(np.array(s.vision_lateral_m) - np.array(s.truth_lateral_m))
+        dhead += list(np.array(s.vision_heading_deg) - np.array(s.truth_heading_deg))
+    dpos_a, dhead_a = _finite(dpos), _finite(dhead)
+    return {
+        "rotation": rot_rows,
+        "straight": st_rows,
+        "slip": [],
+        "vision_vs_truth": {
+            "position_rms_mm": float(1000.0 * math.sqrt(np.mean(dpos_a ** 2))) if len(dpos_a)
+            else math.nan,
+            "heading_rms_deg": float(math.sqrt(np.mean(dhead_a ** 2))) if len(dhead_a)
+            else math.nan},
+        "paper": {"rotation_before_deg": [TABLE1_BEFORE_DEG[t] for t in TABLE1_TARGETS_DEG],
+                  "rotation_after_deg": [TABLE1_AFTER_DEG[t] for t in TABLE1_TARGETS_DEG]},
+        "seed": cfg.seed, "quick": cfg.quick, "wall_time_s": wall_time_s,
+    }
+
+
+def format_tables(doc: dict) -> str:
+    """Table 1 beside the paper's, and Experiment 2's figures, as text."""
+    lines = ["Experiment 1 (Table 1): mean heading error after turning in place, degrees "
+             "(camera-measured; truth in brackets)",
+             f"{'target':>7} {'paper before':>13} {'paper after':>12}"
+             + "".join(f" {m:>17}" for m in MODES)]
+    by = {(r["target_deg"], r["mode"]): r for r in doc["rotation"]}
+    for i, target in enumerate(TABLE1_TARGETS_DEG):
+        cells = "".join(f" {by[(target, m)]['mean_error_deg']:8.2f} "
+                        f"({by[(target, m)]['truth_mean_error_deg']:6.2f})" for m in MODES)
+        lines.append(f"{target:6d}° {doc['paper']['rotation_before_deg'][i]:13.2f} "
+                     f"{doc['paper']['rotation_after_deg'][i]:12.2f}{cells}")
+    means = {m: statistics.fmean(by[(t, m)]["mean_abs_error_deg"] for t in TABLE1_TARGETS_DEG)
+             for m in MODES}
+    lines.append("mean |error| over the four angles:"
+                 + "".join(f"  {m} {v:.2f}°" for m, v in means.items()))
+    lines += ["", "Experiment 2 (Fig. 4): straight run, forward 0.05 m/s "
+              "(paper, fused: heading < 2°, lateral < 5 cm)",
+              f"{'mode':>8} {'max |heading|':>14} {'truth':>7} {'max lateral':>12} {'truth':>8}"]
+    for s in doc["straight"]:
+        lines.append(f"{s['mode']:>8} {s['max_abs_heading_error_deg']:13.2f}° "
+                     f"{s['truth_max_abs_heading_error_deg']:6.2f}° "
+                     f"{100 * s['max_lateral_m']:10.1f} cm "
+                     f"{100 * s['truth_max_lateral_m']:5.1f} cm")
+    v = doc["vision_vs_truth"]
+    lines += ["", f"vision against truth (straight runs, per frame): "
+              f"lateral {v['position_rms_mm']:.2f} mm RMS, heading {v['heading_rms_deg']:.3f}° RMS"]
+    return "\n".join(lines)
+
+
+def write_outputs(cfg: ReproduceConfig, results: list, doc: dict) -> None:
+    """results.json, rotation_trials.csv, straight_<mode>.csv."""
+    out = cfg.out_dir
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(doc, indent=2), encoding="utf-8")
+    with open(out / "rotation_trials.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["target_deg", "mode", "seed", "vision_error_deg", "truth_error_deg",
+                    "estimate_error_deg", "settle_time_s", "vision_frames"])
+        for r in results:
+            if isinstance(r, RotationTrial):
+                w.writerow([r.target_deg, r.mode, r.seed, f"{r.vision_error_deg:.4f}",
+                            f"{r.truth_error_deg:.4f}", f"{r.estimate_error_deg:.4f}",
+                            f"{r.settle_time_s:.3f}", r.vision_frames])
+    for r in results:
+        if isinstance(r, StraightTrial):
+            with open(out / f"straight_{r.mode}.csv", "w", newline="", encoding="utf-8") as fh:
+                w = csv.writer(fh, lineterminator="\n")
+                w.writerow(["t_s", "vision_heading_deg", "vision_lateral_m", "truth_heading_deg",
+                            "truth_lateral_m"])
+                for row in zip(r.t_s, r.vision_heading_deg, r.vision_lateral_m,
+                               r.truth_heading_deg, r.truth_lateral_m, strict=True):
+                    w.writerow([f"{v:.6f}" for v in row])
+
+
+def reproduce(cfg: ReproduceConfig, progress: bool = True) -> dict:
+    """Run everything, write the outputs, return the results document."""
+    t0 = time.perf_counter()
+    results = run_all(cfg, progress)
+    doc = build_results(cfg, results, time.perf_counter() - t0)
+    write_outputs(cfg, results, doc)
+    return doc
+
+
+def default_jobs() -> int:
+    """All cores."""
+    return max(1, os.cpu_count() or 1)

@@ -1,0 +1,39 @@
+import json
+import math
+
+from experiments.cli import main
+from experiments.reproduce import ReproduceConfig, format_tables, reproduce
+
+
+def _small(tmp_path, jobs):
+    return ReproduceConfig(seed=3, jobs=jobs, out_dir=tmp_path / f"j{jobs}", trials=1,
+                           straight_s=2.0)
+
+
+def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
+    one = reproduce(_small(tmp_path, 1), progress=False)
+    two = reproduce(_small(tmp_path, 2), progress=False)
+    for doc in (one, two):
+        doc.pop("wall_time_s")
+    assert one == two
+    on_disk = json.loads((tmp_path / "j1" / "results.json").read_text(encoding="utf-8"))
+    assert set(on_disk) == {"rotation", "straight", "slip", "vision_vs_truth", "paper", "seed",
+                            "quick", "wall_time_s"}
+    assert len(one["rotation"]) == 12 and len(one["straight"]) == 3
+    row = next(r for r in one["rotation"] if r["target_deg"] == 360 and r["mode"] == "encoder")
+    assert set(row) == {"target_deg", "mode", "trials", "mean_error_deg", "mean_abs_error_deg",
+                        "std_error_deg", "truth_mean_error_deg"}
+    assert 4.0 < row["mean_error_deg"] < 20.0                     # encoder-only over-rotation
+    for r in one["rotation"]:
+        assert abs(r["mean_error_deg"] - r["truth_mean_error_deg"]) < 0.3   # vision ≈ truth
+    assert one["vision_vs_truth"]["heading_rms_deg"] < 0.3
+    assert one["paper"]["rotation_before_deg"] == [2.42, 5.63, 9.78, 12.60]
+    text = format_tables(one)
+    assert "Table 1" in text and "Fig. 4" in text
+    assert (tmp_path / "j1" / "rotation_trials.csv").read_text(encoding="utf-8").count("\n") == 13
+    assert math.isfinite(one["straight"][0]["max_lateral_m"])
+
+
+def test_cli_rejects_bad_jobs(capsys):
+    assert main(["reproduce", "--jobs", "0"]) == 2
+    assert "--jobs" in capsys.readouterr().err
