@@ -4,11 +4,14 @@ Experiment 1 (Table 1): rotate in place by 90/180/270/360°, ``trials`` trials
 per angle, for each estimator; trial k of every angle and mode uses seed
 ``seed + k`` (the same as-built robot and sensors for every estimator, so the
 modes are compared on equal robots). Experiment 2 (Fig. 4): the straight run,
-seed ``seed``. Trials run in parallel processes; results are ordered by the
-trial list, so a seed gives the same results whatever ``jobs``.
+seed ``seed``. Experiment 3 (slip): ``trials`` dash-and-push trials per mode,
+seeds ``seed + k``; ``heading_error_after_deg`` in results.json is the mean
+|error| over them (per-trial values in slip_trials.csv). Trials run in
+parallel processes; results are ordered by the trial list, so a seed gives
+the same results whatever ``jobs``.
 
-Not yet here (issue 5 continues): the slip experiment, figures, the K sweep,
-kinematic and compass calibration.
+Not yet here (issue 5 continues): figures, the K sweep, kinematic and compass
+calibration, measuring real videos.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from tqdm import tqdm
 
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
+from experiments.slip import SlipTrial, run_slip_trial
 from experiments.straight import StraightTrial, run_straight_trial
 from robot_ctrl.estimators import MODES
 
@@ -68,11 +72,14 @@ class ReproduceConfig:
         return 30.0 if self.quick else 80.0
 
 
-def _run(spec: tuple) -> RotationTrial | StraightTrial:
+def _run(spec: tuple) -> RotationTrial | StraightTrial | SlipTrial:
     kind = spec[0]
     if kind == "rotation":
         _, target, mode, seed = spec
         return run_rotation_trial(target, mode, seed, vision=True)
+    if kind == "slip":
+        _, mode, seed = spec
+        return run_slip_trial(mode, seed, vision=True)
     _, mode, seed, seconds = spec
     return run_straight_trial(mode, seed, seconds, vision=True)
 
@@ -81,6 +88,7 @@ def _specs(cfg: ReproduceConfig) -> list[tuple]:
     specs: list[tuple] = [("straight", mode, cfg.seed, cfg.straight_seconds) for mode in MODES]
     specs += [("rotation", target, mode, cfg.seed + k) for target in TABLE1_TARGETS_DEG
               for mode in MODES for k in range(cfg.rotation_trials)]
+    specs += [("slip", mode, cfg.seed + k) for mode in MODES for k in range(cfg.rotation_trials)]
     return specs
 
 
@@ -111,7 +119,7 @@ def _finite(values: list[float]) -> np.ndarray:
 
 
 def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> dict:
-    """The results.json document (schema of issue 5; ``slip`` still empty)."""
+    """The results.json document (schema of issue 5)."""
     rotation = [r for r in results if isinstance(r, RotationTrial)]
     straight = [r for r in results if isinstance(r, StraightTrial)]
     rot_rows = []
@@ -124,6 +132,17 @@ def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> di
                              "mean_abs_error_deg": seen.mean_abs_error_deg,
                              "std_error_deg": seen.std_error_deg,
                              "truth_mean_error_deg": truth.mean_error_deg})
+    slips = [r for r in results if isinstance(r, SlipTrial)]
+    slip_rows = []
+    for mode in MODES:
+        cell = [r for r in slips if r.mode == mode]
+        if cell:
+            slip_rows.append({
+                "mode": mode,
+                "heading_error_after_deg": statistics.fmean(
+                    abs(r.heading_error_after_deg) for r in cell),
+                "truth_heading_error_after_deg": statistics.fmean(
+                    abs(r.truth_heading_error_after_deg) for r in cell)})
     st_rows = [{"mode": s.mode, "max_abs_heading_error_deg": s.max_abs_heading_error_deg,
                 "max_lateral_m": s.max_lateral_m,
                 "truth_max_abs_heading_error_deg": s.truth_max_abs_heading_error_deg,
@@ -137,7 +156,7 @@ def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> di
     return {
         "rotation": rot_rows,
         "straight": st_rows,
-        "slip": [],
+        "slip": slip_rows,
         "vision_vs_truth": {
             "position_rms_mm": float(1000.0 * math.sqrt(np.mean(dpos_a ** 2))) if len(dpos_a)
             else math.nan,
@@ -173,6 +192,12 @@ def format_tables(doc: dict) -> str:
                      f"{s['truth_max_abs_heading_error_deg']:6.2f}° "
                      f"{100 * s['max_lateral_m']:10.1f} cm "
                      f"{100 * s['truth_max_lateral_m']:5.1f} cm")
+    lines += ["", "Experiment 3 (slip): dash with spinning wheels, pushed off-centre by "
+              "another robot; mean |heading error| afterwards",
+              f"{'mode':>8} {'camera':>8} {'truth':>8}"]
+    for s in doc["slip"]:
+        lines.append(f"{s['mode']:>8} {s['heading_error_after_deg']:7.2f}° "
+                     f"{s['truth_heading_error_after_deg']:7.2f}°")
     v = doc["vision_vs_truth"]
     lines += ["", f"vision against truth (straight runs, per frame): "
               f"lateral {v['position_rms_mm']:.2f} mm RMS, heading {v['heading_rms_deg']:.3f}° RMS"]
@@ -193,6 +218,15 @@ def write_outputs(cfg: ReproduceConfig, results: list, doc: dict) -> None:
                 w.writerow([r.target_deg, r.mode, r.seed, f"{r.vision_error_deg:.4f}",
                             f"{r.truth_error_deg:.4f}", f"{r.estimate_error_deg:.4f}",
                             f"{r.settle_time_s:.3f}", r.vision_frames])
+    with open(out / "slip_trials.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["mode", "seed", "vision_error_deg", "truth_error_deg", "estimate_error_deg",
+                    "gated_encoder"])
+        for r in results:
+            if isinstance(r, SlipTrial):
+                w.writerow([r.mode, r.seed, f"{r.heading_error_after_deg:.4f}",
+                            f"{r.truth_heading_error_after_deg:.4f}",
+                            f"{r.estimate_error_deg:.4f}", r.gated_encoder])
     for r in results:
         if isinstance(r, StraightTrial):
             with open(out / f"straight_{r.mode}.csv", "w", newline="", encoding="utf-8") as fh:

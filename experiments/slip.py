@@ -1,0 +1,75 @@
+"""Experiment 3 (the paper's first weakness): slip from hard acceleration and a collision.
+
+Robot A (blue 0) holds heading 0 at the centre of the lab floor. It dashes
+forward with a controller whose acceleration limit is raised far beyond the
+traction limit (its wheels spin), stops, and then robot B (yellow 0) drives
+into its side off-centre and keeps pushing it for a moment, turning and
+sliding it while A's wheels slip. When everything has come to rest, A's
+heading error (true heading − 0) is measured through the camera and from
+truth, and its estimator's belief is recorded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from experiments.rig import VisionRig
+from robot_ctrl import ControllerConfig, MotionCommand, RobotParams, wrap
+from sim2d import Field, World
+
+MEASURE_S = 0.5
+
+
+@dataclass(frozen=True)
+class SlipTrial:
+    """Heading error of the pushed robot after the event, degrees.
+
+    Attributes:
+        mode: the robot's estimator.
+        seed: trial seed.
+        heading_error_after_deg: camera-measured (NaN without vision).
+        truth_heading_error_after_deg: from truth.
+        estimate_error_deg: the robot's belief minus truth at the end.
+        gated_encoder: encoder rates the estimator dropped as slip (Kalman only).
+    """
+
+    mode: str
+    seed: int
+    heading_error_after_deg: float
+    truth_heading_error_after_deg: float
+    estimate_error_deg: float
+    gated_encoder: int
+
+
+def run_slip_trial(mode: str, seed: int, vision: bool = True) -> SlipTrial:
+    """Dash with slipping wheels, get pushed off-centre by another robot, measure the heading."""
+    dashing = ControllerConfig(robot=RobotParams(max_accel_mps2=25.0))
+    world = World(Field.lab(), seed=seed)
+    world.add_robot("blue", 0, -0.5, 0.0, 0.0, mode=mode, config=dashing)
+    world.add_robot("yellow", 0, 0.0, -1.1, math.pi / 2, mode="fusion",
+                    config=ControllerConfig(robot=RobotParams(max_accel_mps2=6.0)))
+    rig = VisionRig(world, seed=seed, vision=vision)
+    hold = MotionCommand(0.0, 0.0, 0.0)
+    world.command("blue", 0, hold)
+    world.command("yellow", 0, MotionCommand(0.0, 0.0, math.pi / 2))
+    world.run_for(0.3)
+    # Hard acceleration: 2.5 m/s forward for 0.25 s, then a hard stop.
+    world.command("blue", 0, MotionCommand(0.0, 2.5, 0.0))
+    world.run_for(0.25)
+    world.command("blue", 0, hold)
+    world.run_for(0.6)
+    # The push: B drives into A's right side, off-centre, and keeps pushing.
+    world.command("yellow", 0, MotionCommand(0.0, 1.8, math.pi / 2))
+    world.run_for(1.2)
+    world.command("yellow", 0, MotionCommand(0.0, -0.5, math.pi / 2))
+    world.run_for(0.8)
+    world.command("yellow", 0, MotionCommand(0.0, 0.0, math.pi / 2))
+    world.run_for(2.5)
+    after = rig.measure("blue", 0, MEASURE_S)
+    truth = wrap(after.truth_theta_rad)
+    seen = wrap(after.theta_rad) if vision else math.nan
+    est = wrap(world.robot_estimate("blue", 0) - world.robot_truth("blue", 0).theta_rad)
+    gated = world.robot_controller("blue", 0).estimator.diagnostics.gated_encoder
+    return SlipTrial(mode, seed, math.degrees(seen), math.degrees(truth), math.degrees(est),
+                     gated)
