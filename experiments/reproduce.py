@@ -10,8 +10,9 @@ seeds ``seed + k``; ``heading_error_after_deg`` in results.json is the mean
 parallel processes; results are ordered by the trial list, so a seed gives
 the same results whatever ``jobs``.
 
-Not yet here (issue 5 continues): figures, the K sweep, kinematic and compass
-calibration, measuring real videos.
+Figures: table1.png, straight.png, slip.png. Not yet here (issue 5
+continues): the K sweep, kinematic and compass calibration, measuring real
+videos.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from experiments.figures import write_figures
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
 from experiments.slip import SlipTrial, run_slip_trial
@@ -239,11 +241,12 @@ def write_outputs(cfg: ReproduceConfig, results: list, doc: dict) -> None:
 
 
 def reproduce(cfg: ReproduceConfig, progress: bool = True) -> dict:
-    """Run everything, write the outputs, return the results document."""
+    """Run everything, write results.json, CSVs and PNG figures; return the document."""
     t0 = time.perf_counter()
     results = run_all(cfg, progress)
     doc = build_results(cfg, results, time.perf_counter() - t0)
     write_outputs(cfg, results, doc)
+    write_figures(doc, results, cfg.out_dir)
     return doc
 
 

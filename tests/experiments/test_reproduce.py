@@ -34,6 +34,9 @@ def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
     assert "Table 1" in text and "Fig. 4" in text and "slip" in text
     assert (tmp_path / "j1" / "rotation_trials.csv").read_text(encoding="utf-8").count("\n") == 13
     assert math.isfinite(one["straight"][0]["max_lateral_m"])
+    for name in ("table1.png", "straight.png", "slip.png"):
+        png = (tmp_path / "j1" / name).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
 
 
 def test_cli_rejects_bad_jobs(capsys):
