@@ -179,6 +179,9 @@ class EstimatorConfig:
             atan(0.3/30) ≈ 0.57° per A. Calibrate on the robot.
         compass_current_limit_a: Kalman: above this total motor current the
             compass reading is not used at all.
+        compass_deviation: the robot's compass deviation harmonics
+            (a0, a1, b1, a2, b2), rad, removed from every reading before any
+            estimator uses it (:mod:`robot_ctrl.compass`); empty: uncorrected.
     """
 
     gyro_noise_rad_s: float = 0.05 * _DEG * math.sqrt(140.0)
@@ -198,6 +201,7 @@ class EstimatorConfig:
     compass_reacquire_count: int = 40
     compass_current_sensitivity_rad_per_a: float = 0.57 * _DEG
     compass_current_limit_a: float = 15.0
+    compass_deviation: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("gyro_noise_rad_s", "encoder_rate_noise_rad_s", "gyro_range_rad_s",
@@ -210,6 +214,10 @@ class EstimatorConfig:
                      "encoder_scale_uncertainty", "compass_current_sensitivity_rad_per_a",
                      "encoder_translation_coupling_rad_per_m", "encoder_error_correlation_s"):
             _finite_nonnegative(name, getattr(self, name))
+        dev = tuple(float(v) for v in self.compass_deviation)
+        _require(len(dev) in (0, 5) and all(math.isfinite(v) and abs(v) < 0.5 for v in dev),
+                 "compass_deviation", "needs 0 or 5 finite coefficients (rad, each < 0.5)")
+        object.__setattr__(self, "compass_deviation", dev)
         _require(isinstance(self.compass_reacquire_count, int)
                  and self.compass_reacquire_count >= 1,
                  "compass_reacquire_count", "must be an integer >= 1")

@@ -47,6 +47,7 @@ def make_estimator(mode: str, params: RobotParams, config: EstimatorConfig,
         est = KalmanHeading(kin, config, dt_s)
     else:
         raise ValueError(f"mode: must be one of {', '.join(MODES)}, got {mode!r}")
+    est.compass_deviation = config.compass_deviation
     est.reset(0.0)
     return est
 

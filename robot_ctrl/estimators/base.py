@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from robot_ctrl.compass import corrected_rad
 from robot_ctrl.types import SensorSample
 
 
@@ -52,6 +53,7 @@ class HeadingEstimator:
                  wheel_speed_limit_mps: float = 10.0) -> None:
         self._wheel_count = wheel_count
         self._wheel_limit = wheel_speed_limit_mps
+        self.compass_deviation: tuple[float, ...] = ()  # see robot_ctrl.compass
         self._gyro_limit = 0.99 * gyro_range_rad_s
         self._motor_current_a = 0.0
         self.rejected_gyro = 0
@@ -122,4 +124,4 @@ class HeadingEstimator:
         if not (math.isfinite(c) and abs(c) <= 2.0 * math.pi):
             self.rejected_compass += 1
             return None
-        return c
+        return corrected_rad(c, self.compass_deviation)

@@ -18,7 +18,8 @@ def test_toml_round_trip_defaults_and_custom(tmp_path):
         robot=RobotParams(wheel_angles_deg=(58.5, 136.0, 224.0, 301.2),
                           wheel_distance_m=(0.0795, 0.0802, 0.08, 0.0811),
                           compass_offset_rad=-0.3, encoder_counts_per_rev=4096),
-        estimator=EstimatorConfig(complementary_gain_per_s=0.75, compass_reacquire_count=9),
+        estimator=EstimatorConfig(complementary_gain_per_s=0.75, compass_reacquire_count=9,
+                                  compass_deviation=(0.001, 0.03, -0.01, 0.002, 0.0)),
         gains=ControllerGains(heading_kp_per_s=4.5))
     for cfg in (ControllerConfig(), custom):
         path = tmp_path / "robot.toml"

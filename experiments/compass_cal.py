@@ -1,0 +1,81 @@
+"""Swinging the compass: one slow turn in place, the deviation fitted against the camera.
+
+The robot turns once, slowly, while its compass readings (from its log) are
+compared with the heading the overhead camera measures at the same moments.
+The deviation ``wrap(c − θ_camera)`` is fitted by least squares with the
+harmonics of :mod:`robot_ctrl.compass` as a function of the reading c (the
+only thing the robot knows), and the coefficients go into the robot's
+``EstimatorConfig.compass_deviation``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from experiments.rig import VisionRig
+from robot_ctrl import ControllerConfig, MotionCommand, RobotParams, wrap
+from sim2d import Field, World
+
+SWING_RATE_RAD_S = 0.35
+
+
+@dataclass(frozen=True)
+class CompassCalibration:
+    """Fitted deviation and how well it fits.
+
+    Attributes:
+        coeffs: (a0, a1, b1, a2, b2), rad.
+        samples: compass readings used.
+        residual_rms_deg: RMS of the deviation left after the fit, degrees.
+        raw_rms_deg: RMS of the deviation before, degrees.
+    """
+
+    coeffs: tuple[float, float, float, float, float]
+    samples: int
+    residual_rms_deg: float
+    raw_rms_deg: float
+
+
+def fit_deviation(compass_rad: np.ndarray, reference_rad: np.ndarray) -> CompassCalibration:
+    """Least-squares harmonics of ``wrap(c − θ_ref)`` against the reading c."""
+    c = np.asarray(compass_rad, dtype=np.float64)
+    ref = np.asarray(reference_rad, dtype=np.float64)
+    ok = np.isfinite(c) & np.isfinite(ref)
+    if np.count_nonzero(ok) < 20:
+        raise ValueError("fit_deviation: needs at least 20 readings with a reference")
+    c, ref = c[ok], ref[ok]
+    dev = np.angle(np.exp(1j * (c - ref)))
+    design = np.column_stack([np.ones_like(c), np.cos(c), np.sin(c), np.cos(2 * c),
+                              np.sin(2 * c)])
+    coeffs, *_ = np.linalg.lstsq(design, dev, rcond=None)
+    residual = dev - design @ coeffs
+    return CompassCalibration(tuple(float(v) for v in coeffs), len(c),
+                              math.degrees(math.sqrt(np.mean(residual ** 2))),
+                              math.degrees(math.sqrt(np.mean(dev ** 2))))
+
+
+def swing_compass(seed: int, config: ControllerConfig | None = None) -> CompassCalibration:
+    """Turn an as-built robot (built from ``seed``) once slowly at the lab centre and fit
+    its compass deviation against the camera."""
+    cfg = config if config is not None else ControllerConfig(
+        robot=RobotParams(max_yaw_rate_rad_s=SWING_RATE_RAD_S))
+    world = World(Field.lab(), seed=seed)
+    world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode="fusion", config=cfg)
+    rig = VisionRig(world, seed=seed)
+    start = world.robot_controller("blue", 0).heading_unwrapped_rad
+    world.command("blue", 0, MotionCommand(0.0, 0.0, start + 2.0 * math.pi + 0.3,
+                                           heading_unwrapped=True))
+    seconds = (2.0 * math.pi + 0.3) / cfg.robot.max_yaw_rate_rad_s + 1.0
+    series = rig.track("blue", 0, seconds)
+    log = world.robot_log("blue", 0)
+    have = np.isfinite(log.compass_rad)
+    t_c, c = log.t_s[have], log.compass_rad[have]
+    t_v = np.array(series.t_s)
+    seen = np.array(series.vision)[:, 2]
+    good = np.isfinite(seen)
+    unwrapped = np.unwrap(seen[good])
+    ref = np.interp(t_c, t_v[good], unwrapped, left=np.nan, right=np.nan)
+    return fit_deviation(c, np.array([wrap(r) if np.isfinite(r) else np.nan for r in ref]))
