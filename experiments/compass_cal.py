@@ -19,7 +19,7 @@ from experiments.rig import VisionRig
 from robot_ctrl import ControllerConfig, MotionCommand, RobotParams, wrap
 from sim2d import Field, World
 
-SWING_RATE_RAD_S = 0.35
+SWING_RATE_RAD_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,7 @@ def swing_compass(seed: int, config: ControllerConfig | None = None) -> CompassC
     world = World(Field.lab(), seed=seed)
     world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode="fusion", config=cfg)
     rig = VisionRig(world, seed=seed)
+    rig.frame_stride = 3  # 20 references a second: the compass's own rate
     start = world.robot_controller("blue", 0).heading_unwrapped_rad
     world.command("blue", 0, MotionCommand(0.0, 0.0, start + 2.0 * math.pi + 0.3,
                                            heading_unwrapped=True))

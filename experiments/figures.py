@@ -14,9 +14,14 @@ from experiments.paper import TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial
 from experiments.slip import SlipTrial
 from experiments.straight import StraightTrial
-from robot_ctrl.estimators import MODES
 
-_COLORS = {"encoder": "tab:red", "fusion": "tab:blue", "kalman": "tab:green"}
+_COLORS = {"encoder": "tab:red", "fusion": "tab:blue", "kalman": "tab:green",
+           "fusion_cc": "tab:cyan", "kalman_cc": "tab:olive"}
+
+
+def _modes(items: list) -> list[str]:
+    """Modes in first-seen order."""
+    return list(dict.fromkeys(items))
 
 
 def table1_figure(doc: dict, path: Path) -> None:
@@ -24,14 +29,16 @@ def table1_figure(doc: dict, path: Path) -> None:
     before/after as markers."""
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     by = {(r["target_deg"], r["mode"]): r for r in doc["rotation"]}
+    modes = _modes([r["mode"] for r in doc["rotation"]])
     x = np.arange(len(TABLE1_TARGETS_DEG))
-    width = 0.26
-    for k, mode in enumerate(MODES):
+    width = 0.8 / len(modes)
+    for k, mode in enumerate(modes):
         means = [by[(t, mode)]["mean_error_deg"] for t in TABLE1_TARGETS_DEG]
         stds = [by[(t, mode)]["std_error_deg"] for t in TABLE1_TARGETS_DEG]
-        ax.bar(x + (k - 1) * width, means, width, yerr=stds, capsize=3, label=mode,
-               color=_COLORS[mode])
-    ax.plot(x - width, doc["paper"]["rotation_before_deg"], "kv", label="paper, before")
+        ax.bar(x + (k - (len(modes) - 1) / 2) * width, means, width, yerr=stds, capsize=2,
+               label=mode, color=_COLORS.get(mode, "0.5"))
+    ax.plot(x - 0.4 + width / 2, doc["paper"]["rotation_before_deg"], "kv",
+            label="paper, before")
     ax.plot(x, doc["paper"]["rotation_after_deg"], "k^", label="paper, after")
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xticks(x, [f"{t}°" for t in TABLE1_TARGETS_DEG])
@@ -49,9 +56,9 @@ def straight_figure(trials: list[StraightTrial], path: Path) -> None:
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 5.5), sharex=True)
     for s in trials:
         t = np.array(s.t_s)
-        a1.plot(t, s.vision_heading_deg, color=_COLORS[s.mode], lw=0.8, label=f"{s.mode}")
-        a2.plot(t, 100.0 * np.array(s.vision_lateral_m), color=_COLORS[s.mode], lw=1.0,
-                label=s.mode)
+        color = _COLORS.get(s.mode, "0.5")
+        a1.plot(t, s.vision_heading_deg, color=color, lw=0.8, label=s.mode)
+        a2.plot(t, 100.0 * np.array(s.vision_lateral_m), color=color, lw=1.0, label=s.mode)
     a1.axhspan(-2.0, 2.0, color="0.9", label="paper: fused < 2°")
     a2.axhline(5.0, color="0.5", ls="--", lw=0.8, label="paper: fused < 5 cm")
     a1.set_ylabel("heading error, deg")
@@ -67,15 +74,16 @@ def straight_figure(trials: list[StraightTrial], path: Path) -> None:
 
 def slip_figure(trials: list[SlipTrial], path: Path) -> None:
     """Heading error after the dash-and-push event, each trial a dot, per mode."""
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    for k, mode in enumerate(MODES):
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    modes = _modes([t.mode for t in trials])
+    for k, mode in enumerate(modes):
         errs = [t.heading_error_after_deg for t in trials if t.mode == mode]
         ax.scatter(np.full(len(errs), k) + np.linspace(-0.15, 0.15, max(1, len(errs))), errs,
-                   color=_COLORS[mode], s=18)
+                   color=_COLORS.get(mode, "0.5"), s=18)
         if errs:
             ax.hlines(np.mean(np.abs(errs)), k - 0.3, k + 0.3, color="k", lw=1.5)
     ax.axhline(0.0, color="0.5", lw=0.8)
-    ax.set_xticks(range(len(MODES)), MODES)
+    ax.set_xticks(range(len(modes)), modes)
     ax.set_ylabel("heading error after the event, deg")
     ax.set_title("Experiment 3: slip (bar: mean |error|)")
     fig.tight_layout()

@@ -10,9 +10,13 @@ seeds ``seed + k``; ``heading_error_after_deg`` in results.json is the mean
 parallel processes; results are ordered by the trial list, so a seed gives
 the same results whatever ``jobs``.
 
+Beyond the paper, every trial seed's robot also has its compass swung
+against the camera first (:mod:`experiments.compass_cal`), and the gyro
+modes run again with that calibration as modes ``fusion_cc`` and
+``kalman_cc``.
+
 Figures: table1.png, straight.png, slip.png. Not yet here (issue 5
-continues): the K sweep, kinematic and compass calibration, measuring real
-videos.
+continues): the K sweep, kinematic calibration, measuring real videos.
 """
 
 from __future__ import annotations
@@ -25,18 +29,24 @@ import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
+from experiments.compass_cal import swing_compass
 from experiments.figures import write_figures
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
 from experiments.slip import SlipTrial, run_slip_trial
 from experiments.straight import StraightTrial, run_straight_trial
+from robot_ctrl import ControllerConfig, EstimatorConfig
 from robot_ctrl.estimators import MODES
+
+CALIBRATED = {"fusion_cc": "fusion", "kalman_cc": "kalman"}
+"""Report modes with the compass calibrated → the estimator they run."""
+REPORT_MODES: tuple[str, ...] = (*MODES, *CALIBRATED)
 
 
 @dataclass(frozen=True)
@@ -44,12 +54,12 @@ class ReproduceConfig:
     """What to run.
 
     Attributes:
-        quick: 3 rotation trials per cell and a 30 s straight run (else 10 and 80 s).
+        quick: 3 rotation trials per cell and a 15 s straight run (else 10 and 80 s).
         seed: base seed.
         jobs: worker processes (≥ 1).
         out_dir: where results.json and the CSVs go.
         trials: rotation trials per angle and mode (None: 3 quick, else 10).
-        straight_s: length of the straight run, s (None: 30 quick, else 80).
+        straight_s: length of the straight run, s (None: 15 quick, else 80).
     """
 
     quick: bool = False
@@ -71,48 +81,72 @@ class ReproduceConfig:
         """Length of the straight run, s."""
         if self.straight_s is not None:
             return self.straight_s
-        return 30.0 if self.quick else 80.0
+        return 15.0 if self.quick else 80.0
 
 
-def _run(spec: tuple) -> RotationTrial | StraightTrial | SlipTrial:
+def _run(spec: tuple) -> object:
     kind = spec[0]
+    if kind == "swing":
+        return swing_compass(spec[1]).coeffs
+    report_mode, dev = spec[2], spec[-1]
+    mode = CALIBRATED.get(report_mode, report_mode)
     if kind == "rotation":
-        _, target, mode, seed = spec
-        return run_rotation_trial(target, mode, seed, vision=True)
-    if kind == "slip":
-        _, mode, seed = spec
-        return run_slip_trial(mode, seed, vision=True)
-    _, mode, seed, seconds = spec
-    return run_straight_trial(mode, seed, seconds, vision=True)
+        _, target, _, seed, _ = spec
+        trial = run_rotation_trial(target, mode, seed, vision=True, compass_deviation=dev)
+    elif kind == "slip":
+        _, _, _, seed, _ = spec
+        trial = run_slip_trial(mode, seed, vision=True, compass_deviation=dev)
+    else:
+        _, seconds, _, seed, _ = spec
+        config = ControllerConfig(estimator=EstimatorConfig(compass_deviation=dev))
+        trial = run_straight_trial(mode, seed, seconds, vision=True, config=config)
+    return replace(trial, mode=report_mode)
 
 
-def _specs(cfg: ReproduceConfig) -> list[tuple]:
-    specs: list[tuple] = [("straight", mode, cfg.seed, cfg.straight_seconds) for mode in MODES]
-    specs += [("rotation", target, mode, cfg.seed + k) for target in TABLE1_TARGETS_DEG
-              for mode in MODES for k in range(cfg.rotation_trials)]
-    specs += [("slip", mode, cfg.seed + k) for mode in MODES for k in range(cfg.rotation_trials)]
+def _seeds(cfg: ReproduceConfig) -> list[int]:
+    return sorted({cfg.seed + k for k in range(cfg.rotation_trials)} | {cfg.seed})
+
+
+def _specs(cfg: ReproduceConfig, deviation: dict[int, tuple[float, ...]]) -> list[tuple]:
+    def dev(mode: str, seed: int) -> tuple[float, ...]:
+        return deviation[seed] if mode in CALIBRATED else ()
+
+    n = cfg.rotation_trials
+    specs: list[tuple] = [("straight", cfg.straight_seconds, m, cfg.seed, dev(m, cfg.seed))
+                          for m in REPORT_MODES]
+    specs += [("rotation", t, m, cfg.seed + k, dev(m, cfg.seed + k))
+              for t in TABLE1_TARGETS_DEG for m in REPORT_MODES for k in range(n)]
+    specs += [("slip", 0, m, cfg.seed + k, dev(m, cfg.seed + k))
+              for m in REPORT_MODES for k in range(n)]
     return specs
 
 
-def run_all(cfg: ReproduceConfig, progress: bool = True) -> list[RotationTrial | StraightTrial]:
-    """Run every trial (in ``cfg.jobs`` processes), in trial-list order."""
-    specs = _specs(cfg)
-    bar = tqdm(total=len(specs), desc="trials", unit="trial", file=sys.stderr,
-               disable=not progress)
+def _map(cfg: ReproduceConfig, specs: list[tuple], bar: tqdm) -> list:
     results: list = []
-    try:
-        if cfg.jobs <= 1:
-            for spec in specs:
-                results.append(_run(spec))
+    if cfg.jobs <= 1:
+        for spec in specs:
+            results.append(_run(spec))
+            bar.update(1)
+    else:
+        with ProcessPoolExecutor(max_workers=cfg.jobs) as pool:
+            for result in pool.map(_run, specs, chunksize=1):
+                results.append(result)
                 bar.update(1)
-        else:
-            with ProcessPoolExecutor(max_workers=cfg.jobs) as pool:
-                for result in pool.map(_run, specs, chunksize=1):
-                    results.append(result)
-                    bar.update(1)
+    return results
+
+
+def run_all(cfg: ReproduceConfig, progress: bool = True) -> list:
+    """Swing every trial seed's compass, then run every trial (in ``cfg.jobs``
+    processes), in trial-list order."""
+    seeds = _seeds(cfg)
+    n_trials = len(_specs(cfg, dict.fromkeys(seeds, ())))
+    bar = tqdm(total=len(seeds) + n_trials, desc="trials", unit="trial", file=sys.stderr,
+               disable=not progress)
+    try:
+        coeffs = _map(cfg, [("swing", s) for s in seeds], bar)
+        return _map(cfg, _specs(cfg, dict(zip(seeds, coeffs, strict=True))), bar)
     finally:
         bar.close()
-    return results
 
 
 def _finite(values: list[float]) -> np.ndarray:
@@ -126,7 +160,7 @@ def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> di
     straight = [r for r in results if isinstance(r, StraightTrial)]
     rot_rows = []
     for target in TABLE1_TARGETS_DEG:
-        for mode in MODES:
+        for mode in REPORT_MODES:
             cell = [r for r in rotation if r.target_deg == target and r.mode == mode]
             seen, truth = summarise(cell, vision=True), summarise(cell)
             rot_rows.append({"target_deg": target, "mode": mode, "trials": seen.trials,
@@ -136,7 +170,7 @@ def build_results(cfg: ReproduceConfig, results: list, wall_time_s: float) -> di
                              "truth_mean_error_deg": truth.mean_error_deg})
     slips = [r for r in results if isinstance(r, SlipTrial)]
     slip_rows = []
-    for mode in MODES:
+    for mode in REPORT_MODES:
         cell = [r for r in slips if r.mode == mode]
         if cell:
             slip_rows.append({
@@ -175,15 +209,15 @@ def format_tables(doc: dict) -> str:
     lines = ["Experiment 1 (Table 1): mean heading error after turning in place, degrees "
              "(camera-measured; truth in brackets)",
              f"{'target':>7} {'paper before':>13} {'paper after':>12}"
-             + "".join(f" {m:>17}" for m in MODES)]
+             + "".join(f" {m:>17}" for m in REPORT_MODES)]
     by = {(r["target_deg"], r["mode"]): r for r in doc["rotation"]}
     for i, target in enumerate(TABLE1_TARGETS_DEG):
         cells = "".join(f" {by[(target, m)]['mean_error_deg']:8.2f} "
-                        f"({by[(target, m)]['truth_mean_error_deg']:6.2f})" for m in MODES)
+                        f"({by[(target, m)]['truth_mean_error_deg']:6.2f})" for m in REPORT_MODES)
         lines.append(f"{target:6d}° {doc['paper']['rotation_before_deg'][i]:13.2f} "
                      f"{doc['paper']['rotation_after_deg'][i]:12.2f}{cells}")
     means = {m: statistics.fmean(by[(t, m)]["mean_abs_error_deg"] for t in TABLE1_TARGETS_DEG)
-             for m in MODES}
+             for m in REPORT_MODES}
     lines.append("mean |error| over the four angles:"
                  + "".join(f"  {m} {v:.2f}°" for m, v in means.items()))
     lines += ["", "Experiment 2 (Fig. 4): straight run, forward 0.05 m/s "

@@ -83,6 +83,8 @@ class VisionRig:
         robot_height_m: the marker plane height vision assumes.
         vision: False samples only the truth at the camera's frame times (no
             rendering), so truth-only runs average the same windows.
+
+    ``frame_stride`` (default 1) processes only every n-th camera frame.
     """
 
     def __init__(self, world: World, camera: CameraParams | None = None, seed: int = 0,
@@ -90,6 +92,7 @@ class VisionRig:
         self.world = world
         params = camera if camera is not None else CameraParams()
         self.vision = vision
+        self.frame_stride = 1
         self._active = False
         if vision:
             self.recorder: CameraRecorder | None = CameraRecorder(
@@ -119,6 +122,8 @@ class VisionRig:
 
     def _on_frame(self, index: int, t_s: float, frame: np.ndarray) -> None:
         if self._target is None or self.pipeline is None:
+            return
+        if index % self.frame_stride:
             return
         team, rid = self._target
         truth = self.world.robot_truth(team, rid)

@@ -13,7 +13,7 @@ import statistics
 from dataclasses import dataclass
 
 from experiments.rig import VisionRig
-from robot_ctrl import MotionCommand, wrap
+from robot_ctrl import ControllerConfig, EstimatorConfig, MotionCommand, wrap
 from sim2d import Field, World
 
 MEASURE_S = 0.5
@@ -71,17 +71,19 @@ def settle(world: World, team: str, robot_id: int, max_s: float = MAX_TURN_TIME_
     return world.time_s
 
 
-def run_rotation_trial(target_deg: float, mode: str, seed: int,
-                       vision: bool = False) -> RotationTrial:
+def run_rotation_trial(target_deg: float, mode: str, seed: int, vision: bool = False,
+                       compass_deviation: tuple[float, ...] = ()) -> RotationTrial:
     """Rotate an as-built robot in place on the lab floor by ``target_deg``.
 
     The robot's heading is averaged over ``MEASURE_S`` of camera frames before
     the turn and after it has settled, from truth and, with ``vision``,
     through the camera; the error is the heading change minus the target (on
     the branch nearest the target: a camera sees headings, not turns).
+    ``compass_deviation``: the robot's calibrated compass harmonics (none: raw).
     """
     world = World(Field.lab(), seed=seed)
-    world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode=mode)
+    config = ControllerConfig(estimator=EstimatorConfig(compass_deviation=compass_deviation))
+    world.add_robot("blue", 0, 0.0, 0.0, 0.0, mode=mode, config=config)
     rig = VisionRig(world, seed=seed, vision=vision)
     before = rig.measure("blue", 0, MEASURE_S)
     start = world.robot_controller("blue", 0).heading_unwrapped_rad

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 
 from experiments.rig import VisionRig
-from robot_ctrl import ControllerConfig, MotionCommand, RobotParams, wrap
+from robot_ctrl import ControllerConfig, EstimatorConfig, MotionCommand, RobotParams, wrap
 from sim2d import Field, World
 
 MEASURE_S = 0.5
@@ -42,9 +42,14 @@ class SlipTrial:
     gated_encoder: int
 
 
-def run_slip_trial(mode: str, seed: int, vision: bool = True) -> SlipTrial:
-    """Dash with slipping wheels, get pushed off-centre by another robot, measure the heading."""
-    dashing = ControllerConfig(robot=RobotParams(max_accel_mps2=25.0))
+def run_slip_trial(mode: str, seed: int, vision: bool = True,
+                   compass_deviation: tuple[float, ...] = ()) -> SlipTrial:
+    """Dash with slipping wheels, get pushed off-centre by another robot, measure the heading.
+
+    ``compass_deviation``: robot A's calibrated compass harmonics (none: raw).
+    """
+    dashing = ControllerConfig(robot=RobotParams(max_accel_mps2=25.0),
+                               estimator=EstimatorConfig(compass_deviation=compass_deviation))
     world = World(Field.lab(), seed=seed)
     world.add_robot("blue", 0, -0.5, 0.0, 0.0, mode=mode, config=dashing)
     world.add_robot("yellow", 0, 0.0, -1.1, math.pi / 2, mode="fusion",

@@ -23,7 +23,7 @@ def test_fit_recovers_known_harmonics():
 
 def test_swinging_the_compass_against_the_camera_straightens_the_run():
     cal = swing_compass(seed=1)
-    assert cal.samples > 300 and cal.residual_rms_deg < 0.5 * cal.raw_rms_deg
+    assert cal.samples > 250 and cal.residual_rms_deg < 0.5 * cal.raw_rms_deg  # 20 Hz, ≈ 14 s
     cfg = ControllerConfig(estimator=EstimatorConfig(compass_deviation=cal.coeffs))
     raw = run_straight_trial("fusion", 1, 20.0, vision=False)
     calibrated = run_straight_trial("fusion", 1, 20.0, vision=False, config=cfg)

@@ -19,7 +19,9 @@ def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
     on_disk = json.loads((tmp_path / "j1" / "results.json").read_text(encoding="utf-8"))
     assert set(on_disk) == {"rotation", "straight", "slip", "vision_vs_truth", "paper", "seed",
                             "quick", "wall_time_s"}
-    assert len(one["rotation"]) == 12 and len(one["straight"]) == 3 and len(one["slip"]) == 3
+    assert len(one["rotation"]) == 20 and len(one["straight"]) == 5 and len(one["slip"]) == 5
+    assert {r["mode"] for r in one["straight"]} == {"encoder", "fusion", "kalman", "fusion_cc",
+                                                    "kalman_cc"}
     for s in one["slip"]:
         assert abs(s["heading_error_after_deg"] - s["truth_heading_error_after_deg"]) < 0.3
     row = next(r for r in one["rotation"] if r["target_deg"] == 360 and r["mode"] == "encoder")
@@ -32,7 +34,7 @@ def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
     assert one["paper"]["rotation_before_deg"] == [2.42, 5.63, 9.78, 12.60]
     text = format_tables(one)
     assert "Table 1" in text and "Fig. 4" in text and "slip" in text
-    assert (tmp_path / "j1" / "rotation_trials.csv").read_text(encoding="utf-8").count("\n") == 13
+    assert (tmp_path / "j1" / "rotation_trials.csv").read_text(encoding="utf-8").count("\n") == 21
     assert math.isfinite(one["straight"][0]["max_lateral_m"])
     for name in ("table1.png", "straight.png", "slip.png"):
         png = (tmp_path / "j1" / name).read_bytes()
