@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from vision.field import BALL_MASS_KG, BALL_RADIUS_M
+
 MAX_BALL_SPEED_MPS = 6.5
 """SSL rules: the ball may not be kicked faster than 6.5 m/s."""
 
@@ -22,8 +24,8 @@ class BallParams:
         elasticity: restitution against walls and robots.
     """
 
-    radius_m: float = 0.0215
-    mass_kg: float = 0.046
+    radius_m: float = BALL_RADIUS_M
+    mass_kg: float = BALL_MASS_KG
     mu_slide: float = 0.35
     roll_decel_mps2: float = 0.35
     elasticity: float = 0.6

@@ -55,9 +55,9 @@ from typing import Any
 
 from sim2d.ball import BallParams
 from sim2d.camera.model import CameraParams
-from sim2d.field import Field
 from sim2d.robot import SimRobotSpec
 from sim2d.world import SensorSuite, World
+from vision.field import Field
 
 __all__ = [
     "SimConfig",

@@ -54,7 +54,6 @@ from sim2d.clock import (
     ticks_for,
 )
 from sim2d.events import Event
-from sim2d.field import Field
 from sim2d.hardware import SimHardware, SimRadio
 from sim2d.log import RobotLog, log_width
 from sim2d.robot import (
@@ -74,9 +73,9 @@ from sim2d.sensors import (
     GyroParams,
     counts_to_speed_mps,
 )
+from vision.field import TEAMS, Field
 
 DT_S = 1.0 / BASE_RATE_HZ
-TEAMS = ("blue", "yellow")
 _WALL_RADIUS_M = 0.005
 _COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
 

@@ -184,8 +184,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from sim2d import Field
-from strategy.rules import crossed_goal_mouth, in_defense_area
 from strategy.types import (
     TEAMS,
     BallObservation,
@@ -198,6 +196,7 @@ from strategy.types import (
     attack_sign,
     other_team,
 )
+from vision.field import Field
 
 __all__ = ["Referee", "RefereeConfig", "free_kick_position"]
 
@@ -429,7 +428,7 @@ def _robot_gap_to_defense_area(field: Field, team: str, x_m: float, y_m: float,
 def _robot_entirely_inside(field: Field, team: str, x_m: float, y_m: float,
                            radius_m: float) -> bool:
     """True if the whole robot disc lies in ``team``'s defense area, its lines included."""
-    return in_defense_area(field, team, x_m, y_m, margin_m=0.5 * field.line_width_m - radius_m)
+    return field.in_defense_area(team, x_m, y_m, margin_m=0.5 * field.line_width_m - radius_m)
 
 
 def free_kick_position(field: Field, x_m: float, y_m: float, line_clearance_m: float = 0.2,
@@ -900,10 +899,10 @@ class Referee:
         s_touch = self._crossing_fraction(y0, y1, sy * full_y) if beyond_y else math.inf
         if beyond_x and s_goal <= s_touch:
             y_full = y0 + s_goal * (y1 - y0)
-            conceding = crossed_goal_mouth(field, x1 - sx * margin, y_full)
+            conceding = field.goal_containing(x1 - sx * margin, y_full)
             if (conceding is None and field.has_goals
                     and abs(x1) <= field.half_length_m + field.goal_depth_m):
-                conceding = crossed_goal_mouth(field, x1 - sx * margin, y1)  # seen in the goal
+                conceding = field.goal_containing(x1 - sx * margin, y1)  # seen in the goal
             s_line = self._crossing_fraction(x0, x1, sx * field.half_length_m)
             crossing = (sx * field.half_length_m, y0 + s_line * (y1 - y0))
             if conceding is not None:

@@ -48,7 +48,6 @@ from scipy.optimize import linear_sum_assignment
 
 from robot_ctrl import wrap
 from strategy.navigation import ROBOT_RADIUS_M, MotionLimits, Navigator
-from strategy.rules import in_defense_area, opponent_goal_center, own_goal_center
 from strategy.skills import (
     BALL_RADIUS_M,
     HOLD_DISTANCE_M,
@@ -59,7 +58,13 @@ from strategy.skills import (
     ball_at_front,
     kick_speed_for,
 )
-from strategy.types import BallObservation, RobotAction, RobotObservation, WorldState
+from strategy.types import (
+    BallObservation,
+    RobotAction,
+    RobotObservation,
+    WorldState,
+    other_team,
+)
 
 SHOT_SPEED_MPS = 6.0
 PASS_RANGE_M = (1.0, 5.0)
@@ -144,7 +149,7 @@ def open_angle(bx: float, by: float, tx: float, ty: float,
 
 def goal_samples(field: object, team: str, n: int = 7) -> list[tuple[float, float]]:
     """``n`` points across the mouth of the goal ``team`` attacks (inside the posts)."""
-    gx, _ = opponent_goal_center(field, team)  # type: ignore[arg-type]
+    gx, _ = field.opponent_goal_center(team)
     half = 0.5 * field.goal_width_m - 0.06  # type: ignore[attr-defined]
     return [(gx, -half + 2.0 * half * k / (n - 1)) for k in range(n)]
 
@@ -163,7 +168,7 @@ def best_shot(ctx: TeamContext, bx: float, by: float, shooter: RobotObservation 
 
 def goal_visible_angle(ctx: TeamContext, x: float, y: float) -> float:
     """Angle the opponent goal mouth spans from (x, y), rad."""
-    gx, _ = opponent_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+    gx, _ = ctx.field.opponent_goal_center(ctx.team)
     half = 0.5 * ctx.field.goal_width_m  # type: ignore[attr-defined]
     a1 = math.atan2(half - y, gx - x)
     a2 = math.atan2(-half - y, gx - x)
@@ -299,7 +304,7 @@ def _beside_clearance(ctx: TeamContext, b: BallObservation, ahead_m: float,
                       side_m: float) -> tuple[float, float]:
     """A point ``ahead_m`` beyond the ball on the line own goal → ball (the keeper's
     clearance) and ``side_m`` to the side of it facing the field's long axis, m."""
-    gx, gy = own_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+    gx, gy = ctx.field.own_goal_center(ctx.team)
     dx, dy = b.x_m - gx, b.y_m - gy
     d = math.hypot(dx, dy) or 1.0
     ux, uy = dx / d, dy / d
@@ -335,7 +340,7 @@ def keeper_clears(ctx: TeamContext) -> bool:
     b = ctx.ball
     if b is None or not ctx.may_touch_ball or math.hypot(b.vx_mps, b.vy_mps) >= 1.0:
         return False
-    if not in_defense_area(ctx.field, ctx.team, b.x_m, b.y_m,  # type: ignore[arg-type]
+    if not ctx.field.in_defense_area(ctx.team, b.x_m, b.y_m,
                            Goalkeeper.clear_margin_m):
         return False
     players = [r for r in ctx.friends if r.robot_id != ctx.keeper_id]
@@ -370,7 +375,7 @@ class Goalkeeper(Role):
         b = ctx.ball
         if b is None:
             return None
-        gx, _ = own_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+        gx, _ = ctx.field.own_goal_center(ctx.team)
         s = ctx.sign
         v = math.hypot(b.vx_mps, b.vy_mps)
         if v < 0.15 or b.vx_mps * s >= -0.1:
@@ -393,7 +398,7 @@ class Goalkeeper(Role):
         return x_line, max(-half, min(half, y))
 
     def spot(self, ctx: TeamContext) -> tuple[float, float]:
-        gx, gy = own_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+        gx, gy = ctx.field.own_goal_center(ctx.team)
         s = ctx.sign
         b = ctx.ball
         if b is None:
@@ -418,7 +423,7 @@ class Goalkeeper(Role):
             # plan exactly (no overshoot).
             block_limits = MotionLimits(2.6, 3.0)
         in_area = (b is not None and math.hypot(b.vx_mps, b.vy_mps) < 1.0
-                   and in_defense_area(ctx.field, ctx.team, b.x_m, b.y_m, 0.1))  # type: ignore[arg-type]
+                   and ctx.field.in_defense_area(ctx.team, b.x_m, b.y_m, 0.1))
         slow_in_area = in_area or keeper_clears(ctx)
         block = self.block_point(ctx, me)
         if block is not None and not slow_in_area:
@@ -430,7 +435,7 @@ class Goalkeeper(Role):
             return RobotAction(cmd, dribble=True)
         if slow_in_area:
             assert b is not None
-            gx, gy = own_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+            gx, gy = ctx.field.own_goal_center(ctx.team)
             goal_side = (math.hypot(me.x_m - gx, me.y_m - gy)
                          < math.hypot(b.x_m - gx, b.y_m - gy) - 0.05)
             if not goal_side:
@@ -501,7 +506,7 @@ class Attacker(Role):
         """Between ball and own goal, outside the keep-out circle."""
         b = ctx.ball
         assert b is not None
-        gx, gy = own_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+        gx, gy = ctx.field.own_goal_center(ctx.team)
         dx, dy = gx - b.x_m, gy - b.y_m
         d = math.hypot(dx, dy) or 1.0
         r = (ctx.keepout[2] + 0.1) if ctx.keepout is not None else 0.7
@@ -534,7 +539,7 @@ class Attacker(Role):
         if self._pass is not None and not self._pass.done:
             return self._pass.step(ctx.state, me)
         target, openness = best_shot(ctx, b.x_m, b.y_m, me)
-        gx, _ = opponent_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+        gx, _ = ctx.field.opponent_goal_center(ctx.team)
         dist_goal = math.hypot(gx - b.x_m, b.y_m)
         if openness < self.shoot_open_rad and dist_goal > 2.0 and self._kick is None:
             mate = best_receiver(ctx, me, b)
@@ -587,8 +592,8 @@ class Supporter(Role):
         best, best_score = (0.0, 0.0), -math.inf
         for x, y in self._candidates(ctx):
             x, y = _restrict(ctx, x, y)
-            if in_defense_area(ctx.field, ctx.team, x, y, 0.3) or in_defense_area(
-                    ctx.field, "yellow" if ctx.team == "blue" else "blue", x, y, 0.3):
+            if (ctx.field.in_defense_area(ctx.team, x, y, 0.3)
+                    or ctx.field.in_defense_area(other_team(ctx.team), x, y, 0.3)):
                 continue
             d = math.hypot(x - bx, y - by)
             if ctx.own_half_only and d < PASS_RANGE_M[0]:
@@ -639,7 +644,7 @@ class Defender(Role):
 
     def spot(self, ctx: TeamContext) -> tuple[float, float]:
         f = ctx.field
-        gx, gy = own_goal_center(f, ctx.team)  # type: ignore[arg-type]
+        gx, gy = f.own_goal_center(ctx.team)
         s = ctx.sign
         b = ctx.ball
         bx, by = (b.x_m, b.y_m) if b is not None else (0.0, 0.0)
@@ -701,7 +706,7 @@ class Kicker(Role):
             y = b.y_m - math.sin(h) * 0.25
             cmd = self.nav.drive(ctx.state, me, x, y, h, ctx.limits, avoid_ball_m=0.15)
             return RobotAction(cmd)
-        gx, _ = opponent_goal_center(ctx.field, ctx.team)  # type: ignore[arg-type]
+        gx, _ = ctx.field.opponent_goal_center(ctx.team)
         if self._kick is None:
             dist_goal = math.hypot(gx - b.x_m, b.y_m)
             max_back = self.kickoff_max_back_m if ctx.own_half_only else math.inf

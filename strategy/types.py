@@ -24,22 +24,9 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from robot_ctrl import MotionCommand
-
-TEAMS: tuple[str, str] = ("blue", "yellow")
-
-
-def other_team(team: str) -> str:
-    """The opponent of ``team`` ("blue" ↔ "yellow")."""
-    if team == "blue":
-        return "yellow"
-    if team == "yellow":
-        return "blue"
-    raise ValueError(f"team: must be one of {TEAMS}, got {team!r}")
-
-
-def attack_sign(team: str) -> float:
-    """+1 if ``team`` attacks the goal at +x (blue), −1 if it attacks −x (yellow)."""
-    return 1.0 if team == "blue" else -1.0 if other_team(team) == "blue" else 0.0
+from vision.field import TEAMS as TEAMS
+from vision.field import attack_sign as attack_sign
+from vision.field import other_team as other_team
 
 
 def world_to_robot_velocity(vx_world_mps: float, vy_world_mps: float,

@@ -53,6 +53,7 @@ import cv2
 import numpy as np
 
 from vision.color_lut import build_lut, lookup
+from vision.field import BALL_RADIUS_M, TEAMS
 from vision.filestorage import open_for_reading, open_for_writing
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DISTANCE_M, CORNER_DOT_RADIUS_M
 
@@ -321,7 +322,7 @@ _RING_LO, _RING_HI = 0.6, 1.4
 _CORNER_TO_CENTER = CORNER_DISTANCE_M / CENTER_DOT_RADIUS_M
 _CORNER_AREA_RATIO = (CORNER_DOT_RADIUS_M / CENTER_DOT_RADIUS_M) ** 2
 _S_BIN, _V_BIN = 8, 8
-_BALL_AREA_RATIO = (0.0215 / CENTER_DOT_RADIUS_M) ** 2
+_BALL_AREA_RATIO = (BALL_RADIUS_M / CENTER_DOT_RADIUS_M) ** 2
 
 
 @dataclass(frozen=True)
@@ -626,7 +627,7 @@ def auto_calibrate(frame_bgr: np.ndarray, base: ColorProfile = DEFAULT_PROFILE) 
     samples: dict[str, _Candidates] = {}
     corner_used = np.zeros(len(corners), bool)
     centres = []
-    for team in ("blue", "yellow"):
+    for team in TEAMS:
         is_centre, is_corner = _pattern_evidence(cands[team], corners)
         samples[team] = cands[team].take(is_centre)
         centres.append(samples[team])

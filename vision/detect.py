@@ -46,6 +46,7 @@ import numpy as np
 from vision.blobs import BlobSet
 from vision.calibration import CameraCalibration
 from vision.colors import COLOR_NAMES
+from vision.field import BALL_RADIUS_M
 from vision.pattern import (
     CENTER_DOT_RADIUS_M,
     COLORS_TO_ID,
@@ -55,9 +56,6 @@ from vision.pattern import (
     CORNER_OFFSETS_M,
 )
 from vision.types import BallDetection, RobotDetection
-
-BALL_RADIUS_M = 0.0215
-"""SSL ball radius (Ø 43 mm), m; ball centres lie on the plane z = BALL_RADIUS_M."""
 
 _AMBIGUOUS_SPREAD = 0.005
 """Two slot assignments whose angular spreads (1 − |mean unit vector|) differ by less

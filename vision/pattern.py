@@ -18,12 +18,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from vision.field import TEAMS
+
 CENTER_DOT_RADIUS_M = 0.025
 CORNER_DOT_RADIUS_M = 0.020
 CORNER_DISTANCE_M = 0.065
 FRONT_FLAT_M = 0.055
 
-TEAM_COLORS: tuple[str, ...] = ("blue", "yellow")
+TEAM_COLORS: tuple[str, ...] = TEAMS
 CORNER_COLORS: tuple[str, ...] = ("pink", "green")
 
 CORNER_NAMES: tuple[str, ...] = ("front_left", "front_right", "back_left", "back_right")

@@ -18,12 +18,10 @@ import numpy as np
 
 from sim2d.camera import kernels
 from sim2d.camera.model import CameraImperfections, MarkerColors
-from sim2d.field import Field
 from sim2d.robot import ChassisParams
 from vision.calibration import CameraCalibration
+from vision.field import BALL_RADIUS_M, Field
 from vision.pattern import CORNER_OFFSETS_M, ID_TABLE, TEAM_COLORS
-
-BALL_RADIUS_M = 0.0215
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,7 +9,6 @@ import pytest
 from sim2d import Field, World
 from strategy.match import kickoff_formation
 from strategy.roles import assign_roles
-from strategy.rules import crossed_goal_mouth, in_defense_area
 from strategy.team import Team
 from strategy.types import Command, RefereeState, Stage
 from strategy.worldmodel import FastWorldModel
@@ -59,7 +58,7 @@ class TeamHarness:
 
 def _goal_for(world: World) -> str | None:
     b = world.ball_truth()
-    return crossed_goal_mouth(FIELD, b.x_m, b.y_m)
+    return FIELD.goal_containing(b.x_m, b.y_m)
 
 
 # ------------------------------------------------------------------ assignment
@@ -157,7 +156,7 @@ def test_a_ball_just_outside_the_own_defense_area_is_kicked_away(ball):
     assert kicks[0].t_s < 3.0                          # ... within 3 s
     b = w.ball_truth()
     assert math.hypot(b.x_m - ball[0], b.y_m - ball[1]) > 0.4
-    assert not in_defense_area(FIELD, "blue", b.x_m, b.y_m, 0.2)  # away, not into the area
+    assert not FIELD.in_defense_area("blue", b.x_m, b.y_m, 0.2)  # away, not into the area
 
 
 # ------------------------------------------------------------------ plays
@@ -202,7 +201,7 @@ def test_kickoff_positions_are_legal():
             else:
                 assert r > FIELD.center_circle_radius_m
             if rid != 0:
-                assert not in_defense_area(FIELD, team, p.x_m, p.y_m)
+                assert not FIELD.in_defense_area(team, p.x_m, p.y_m)
     assert kicker_found
     assert w.ball_truth().x_m == pytest.approx(0.0, abs=1e-9)  # nobody touched it
 

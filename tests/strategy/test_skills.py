@@ -10,7 +10,6 @@ import pytest
 
 from sim2d import Field, World
 from strategy.navigation import FRAME_S, NavConfig, Navigator
-from strategy.rules import crossed_goal_mouth
 from strategy.skills import (
     HOLD_DISTANCE_M,
     GoTo,
@@ -330,7 +329,7 @@ def test_kick_to_scores_in_an_empty_goal_from_3_m(start):
     h = Harness(w, seed=7)
     skill = KickTo(Navigator(FIELD, "blue"), FIELD.half_length_m, 0.0, 5.0)
     h.skills[("blue", 1)] = skill
-    t = h.run_until(lambda: crossed_goal_mouth(FIELD, w.ball_truth().x_m,
+    t = h.run_until(lambda: FIELD.goal_containing(w.ball_truth().x_m,
                                                w.ball_truth().y_m) == "yellow", 6.0)
     assert t is not None
     assert skill.done

@@ -1,4 +1,11 @@
-"""Field geometry in the SSL-Vision world frame.
+"""The league's facts, in one home: field, goals, defense areas, ball, robots, teams.
+
+What SSL-Vision's geometry packet carries (field size, lines, goals, penalty
+areas, ball radius, max robot radius) plus the team names and sides. Every
+other package imports these from here: the simulator builds its walls from
+them, the camera renders their lines, vision rejects detections outside them,
+the team AI and the referee play by them. Standard library only, so the team
+AI can import it without pulling the simulator.
 
 World frame (DESIGN.md §3): origin at the field centre, x along the field
 length (towards the right goal), y along its width, z up; all lengths in
@@ -15,6 +22,9 @@ Layout along +x from the centre (the −x side mirrors it)::
 
 Field lines are described by their centre lines (of width ``line_width_m``),
 walls by their inner faces (the surface a ball or robot touches).
+
+Sides: blue defends the goal at −x and attacks +x, yellow the reverse
+(:func:`attack_sign`).
 """
 
 from __future__ import annotations
@@ -22,7 +32,151 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Field", "Point", "Segment"]
+__all__ = [
+    "BALL_MASS_KG",
+    "BALL_RADIUS_M",
+    "MAX_BALL_SPEED_MPS",
+    "MAX_ROBOT_HEIGHT_M",
+    "MAX_ROBOT_RADIUS_M",
+    "TEAMS",
+    "DefenseArea",
+    "Field",
+    "Goal",
+    "Point",
+    "Segment",
+    "attack_sign",
+    "other_team",
+]
+
+BALL_RADIUS_M = 0.0215
+"""SSL ball radius (Ø 43 mm, rules §2.2), m; ball centres lie on the plane z = BALL_RADIUS_M."""
+
+BALL_MASS_KG = 0.046
+"""SSL ball mass (46 g, rules §2.2), kg."""
+
+MAX_BALL_SPEED_MPS = 6.5
+"""Largest legal ball speed after a kick (rules §8.3.7), m/s."""
+
+MAX_ROBOT_RADIUS_M = 0.09
+"""Largest robot radius the rules allow (Ø 0.18 m, rules §3.1.1), m; the geometry
+packet's ``max_robot_radius``."""
+
+MAX_ROBOT_HEIGHT_M = 0.15
+"""Largest robot height the rules allow (rules §3.1.1), m."""
+
+TEAMS: tuple[str, str] = ("blue", "yellow")
+"""The two teams, by the colour of their centre dot."""
+
+
+def other_team(team: str) -> str:
+    """The opponent of ``team`` ("blue" ↔ "yellow")."""
+    if team == "blue":
+        return "yellow"
+    if team == "yellow":
+        return "blue"
+    raise ValueError(f"team: must be one of {TEAMS}, got {team!r}")
+
+
+def attack_sign(team: str) -> float:
+    """+1 if ``team`` attacks the goal at +x (blue), −1 if it attacks −x (yellow)."""
+    return 1.0 if team == "blue" else -1.0 if other_team(team) == "blue" else 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Goal:
+    """One goal: the mouth on a goal line, and the box behind it (world frame, m).
+
+    Attributes:
+        team: the team that defends it ("blue": the goal at −x).
+        center_x_m: x of the goal line's centre (±L/2).
+        width_m: inner width of the mouth along y.
+        depth_m: inner depth from the goal line to the back wall.
+    """
+
+    team: str
+    center_x_m: float
+    width_m: float
+    depth_m: float
+
+    @property
+    def center(self) -> Point:
+        """Centre of the goal line (m)."""
+        return (self.center_x_m, 0.0)
+
+    def contains(self, x_m: float, y_m: float) -> bool:
+        """True if (x_m, y_m) lies past the goal line and within the mouth (|y| <= width/2)."""
+        if abs(x_m) <= abs(self.center_x_m) or (x_m > 0.0) != (self.center_x_m > 0.0):
+            return False
+        return abs(y_m) <= 0.5 * self.width_m
+
+
+@dataclass(frozen=True, slots=True)
+class DefenseArea:
+    """A team's defense (penalty) area: a rectangle on its goal line (world frame, m).
+
+    Points are taken in the area's own coordinates ``u = L/2 + s·x`` (depth into
+    the field from the goal line, ``s = attack_sign(team)``) and ``v = y``; the
+    area is ``u_min_m <= u <= u_max_m``, ``|v| <= half_width_m`` (``u_min_m = 0``,
+    ``u_max_m`` = depth for the area itself; :meth:`grown` moves all four sides).
+    The rectangle is that of the lines' centres; rules measuring "lines
+    included" grow it by half a line width.
+
+    Attributes:
+        team: the team whose goal it is in front of.
+        half_length_m: L/2 of the field (the goal line's |x|).
+        sign: ``attack_sign(team)``: +1 for blue (area at −x), −1 for yellow.
+        u_min_m: near side, depth from the goal line (0, or −margin when grown).
+        u_max_m: far side (the stretch parallel to the goal line), depth from the goal line.
+        half_width_m: half the size along y.
+    """
+
+    team: str
+    half_length_m: float
+    sign: float
+    u_min_m: float
+    u_max_m: float
+    half_width_m: float
+
+    def local(self, x_m: float, y_m: float) -> tuple[float, float]:
+        """(u, v): depth into the field from the goal line and y, m."""
+        return self.half_length_m + self.sign * x_m, y_m
+
+    def to_world(self, u_m: float, v_m: float) -> Point:
+        """World point of area coordinates (u, v): ``x = (u − L/2)·s``, ``y = v``."""
+        return (u_m - self.half_length_m) * self.sign, v_m
+
+    def contains(self, x_m: float, y_m: float) -> bool:
+        """True if (x_m, y_m) lies in the rectangle, its sides included."""
+        u = self.half_length_m + self.sign * x_m
+        return self.u_min_m <= u <= self.u_max_m and abs(y_m) <= self.half_width_m
+
+    def distance(self, x_m: float, y_m: float) -> float:
+        """Distance from (x_m, y_m) to the rectangle (0 inside), m."""
+        u = self.half_length_m + self.sign * x_m
+        du = max(self.u_min_m - u, 0.0, u - self.u_max_m)
+        dy = max(abs(y_m) - self.half_width_m, 0.0)
+        return math.hypot(du, dy)
+
+    def nearest_point(self, x_m: float, y_m: float) -> Point:
+        """The point of the rectangle nearest to (x_m, y_m) (itself when inside), m."""
+        u, v = self.local(x_m, y_m)
+        qu = min(max(u, self.u_min_m), self.u_max_m)
+        qv = min(max(v, -self.half_width_m), self.half_width_m)
+        return self.to_world(qu, qv)
+
+    def grown(self, margin_m: float) -> DefenseArea:
+        """The rectangle grown by ``margin_m`` on every side (negative shrinks it).
+
+        ``grown(m).contains(p)`` is ``-m <= u <= depth + m and |y| <= w/2 + m``.
+        """
+        return DefenseArea(self.team, self.half_length_m, self.sign, self.u_min_m - margin_m,
+                           self.u_max_m + margin_m, self.half_width_m + margin_m)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """World box (x_lo, x_hi, y_lo, y_hi) of the rectangle, m."""
+        xa = (self.u_min_m - self.half_length_m) * self.sign
+        xb = (self.u_max_m - self.half_length_m) * self.sign
+        return min(xa, xb), max(xa, xb), -self.half_width_m, self.half_width_m
 
 Point = tuple[float, float]
 """A point (x_m, y_m) in the world frame (m)."""
@@ -309,3 +463,42 @@ class Field:
     def inside_playing_area(self, x_m: float, y_m: float) -> bool:
         """True if (x_m, y_m) lies on the playing area (lines included): |x| <= L/2, |y| <= W/2."""
         return abs(x_m) <= self.half_length_m and abs(y_m) <= self.half_width_m
+
+    # ------------------------------------------------------------ the rules' regions
+
+    def goal(self, team: str) -> Goal | None:
+        """The goal ``team`` defends (blue: at −x), or None on a field without goals."""
+        if not self.has_goals:
+            return None
+        return Goal(team, -attack_sign(team) * self.half_length_m, self.goal_width_m,
+                    self.goal_depth_m)
+
+    def own_goal_center(self, team: str) -> Point:
+        """Centre of the goal line of the goal ``team`` defends, m."""
+        return (-attack_sign(team) * self.half_length_m, 0.0)
+
+    def opponent_goal_center(self, team: str) -> Point:
+        """Centre of the goal line of the goal ``team`` attacks, m."""
+        return (attack_sign(team) * self.half_length_m, 0.0)
+
+    def goal_containing(self, x_m: float, y_m: float) -> str | None:
+        """The team whose goal the point lies in (past the goal line, within the
+        mouth), or None: "blue" for the −x goal, "yellow" for the +x goal."""
+        if not self.has_goals or abs(x_m) <= self.half_length_m:
+            return None
+        if abs(y_m) > 0.5 * self.goal_width_m:
+            return None
+        return "blue" if x_m < 0 else "yellow"
+
+    def defense_area(self, team: str) -> DefenseArea | None:
+        """The defense area in front of ``team``'s goal (line centres), or None without one."""
+        if not self.has_defense_areas:
+            return None
+        return DefenseArea(team, self.half_length_m, attack_sign(team), 0.0,
+                           self.defense_area_depth_m, 0.5 * self.defense_area_width_m)
+
+    def in_defense_area(self, team: str, x_m: float, y_m: float, margin_m: float = 0.0) -> bool:
+        """True if (x_m, y_m) lies in ``team``'s defense area grown by ``margin_m``
+        (negative shrinks it); False on a field without defense areas."""
+        area = self.defense_area(team)
+        return area is not None and area.grown(margin_m).contains(x_m, y_m)

@@ -6,7 +6,7 @@ import dataclasses
 
 import pytest
 
-from sim2d.field import Field, Segment
+from vision.field import Field, Segment
 
 
 def _length(segment: Segment) -> float:
