@@ -1,7 +1,7 @@
-"""The ``smallsize sweep`` command group: ``smallsize sweep k`` (:mod:`experiments.sweep`).
+"""``smallsize reproduce`` (the paper's experiments, calibrations and the K sweep) and
+``smallsize sweep k`` (:mod:`experiments.sweep`).
 
-``register(subparsers)`` adds the group to the top-level parser. ``sweep k``
-prints the table (K, measured RMS heading error, theory), writes
+``sweep k`` prints the table (K, measured RMS heading error, theory), writes
 ``DIR/sweep_k.json`` and ``DIR/sweep_k.png`` and exits 0; bad input (a K
 that is not a positive number below 40 /s, too many robots for one world, a
 non-positive count) ends with status 2 and one line on stderr.
@@ -14,6 +14,8 @@ import json
 import sys
 from dataclasses import replace
 from pathlib import Path
+
+from experiments.cli.common import lab_from_args
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -53,7 +55,7 @@ def _cmd_sweep_k(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+def register_sweep(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``sweep`` (``k``: complementary gain against heading error) to a parser."""
     sweep = subparsers.add_parser(
         "sweep", help="parameter sweeps against theory (k: complementary filter gain)")
@@ -77,3 +79,54 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     k.add_argument("--robot", metavar="ROBOT.toml", help="controller configuration (TOML)")
     k.set_defaults(func=_cmd_sweep_k)
     return sweep
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from experiments.reproduce import ReproduceConfig, default_jobs, reproduce
+
+    jobs = args.jobs if args.jobs is not None else default_jobs()
+    if jobs < 1:
+        print("smallsize reproduce: --jobs must be >= 1", file=sys.stderr)
+        return 2
+    if args.seed < 0:
+        print("smallsize reproduce: --seed must be >= 0", file=sys.stderr)
+        return 2
+    lab = lab_from_args(args, "reproduce")
+    if lab is None:
+        return 2
+    out_dir = Path(args.out)
+    try:  # fail now, not after the run
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / ".write-test"
+        probe.write_text("", encoding="utf-8")
+        probe.unlink()
+    except OSError as exc:
+        print(f"smallsize reproduce: --out {out_dir}: {exc}", file=sys.stderr)
+        return 2
+    cfg = ReproduceConfig(quick=args.quick, seed=args.seed, jobs=jobs, out_dir=out_dir, lab=lab)
+    out = reproduce(cfg, progress=not args.no_progress)
+    print(out.text())
+    print(f"\nwrote {cfg.out_dir}/results.json, calibration.json, CSVs and figures "
+          f"({out.results['wall_time_s']:.0f} s, {jobs} job(s))")
+    return 0
+
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``reproduce`` to the ``smallsize`` subcommands."""
+    rep = sub.add_parser("reproduce", help="the paper's experiments with and without fusion, "
+                         "measured by the simulated camera, with calibrations and the K sweep")
+    rep.add_argument("--quick", action="store_true",
+                     help="3 trials per cell, 30 s straight run, a short K sweep")
+    rep.add_argument("--out", default="out/reproduce", help="output folder")
+    rep.add_argument("--seed", type=int, default=1, help="base seed")
+    rep.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    rep.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    rep.add_argument("--sim", metavar="SIM.toml",
+                     help="simulator configuration: robot as built, sensors, ball, camera "
+                     "(write the defaults with `smallsize sim config dump`)")
+    rep.add_argument("--robot", metavar="ROBOT.toml",
+                     help="the robot controller's configuration (`smallsize config dump`)")
+    rep.add_argument("--design", metavar="ROBOT.toml",
+                     help="the controller TOML whose geometry the robot was built to "
+                     "(default: --robot's; give the nominal file when --robot is calibrated)")

@@ -1,0 +1,43 @@
+"""Helpers shared by the command groups: the lab of ``--sim/--robot/--design``,
+writing a text output (stdout or a file)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from experiments.lab import Lab
+
+
+def lab_from_args(args: argparse.Namespace, prog: str) -> Lab | None:
+    """The lab of ``--sim``/``--robot``/``--design``, or None after printing the error."""
+    from experiments.lab import Lab
+
+    try:
+        return Lab.from_files(args.sim, args.robot, getattr(args, "design", None))
+    except ValueError as exc:
+        print(f"smallsize {prog}: {exc}", file=sys.stderr)
+        return None
+
+
+def write_text_output(text: str, out: str | None, prog: str) -> int:
+    """Write ``text`` to the file ``out`` (parents created) or, without one, to stdout.
+
+    Returns the exit status: 0, or 2 after one line on stderr when the file
+    cannot be written.
+    """
+    if not out:
+        sys.stdout.write(text)
+        return 0
+    try:
+        path = Path(out)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        print(f"smallsize {prog}: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {out}")
+    return 0

@@ -1,0 +1,141 @@
+"""``smallsize sim turn|render|config``: simulator scenarios and the simulator's TOML.
+
+``sim config`` writes and checks the simulator's parameters (:mod:`sim2d.config`):
+a team's own robot as built, its sensors, the ball and the camera; the
+controller's file (``smallsize config``) holds the nominal values the robot
+believes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from experiments.cli.common import lab_from_args, write_text_output
+
+
+def _cmd_sim_turn(args: argparse.Namespace) -> int:
+    from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG
+    from experiments.rotation import run_rotation_trial, summarise
+
+    if args.trials < 1:
+        print("--trials: must be >= 1", file=sys.stderr)
+        return 2
+    lab = lab_from_args(args, "sim turn")
+    if lab is None:
+        return 2
+    source = "camera + vision" if args.vision else "simulator truth"
+    print(f"Rotate in place on the lab floor (as-built robots, measured by {source}), "
+          f"{args.trials} trial(s) per cell, seeds from {args.seed}")
+    extra = f" {'truth err':>9}" if args.vision else ""
+    print(f"{'target':>7} {'mode':>8} {'mean err':>9} {'mean |err|':>10} {'std':>6}{extra}"
+          f"   paper: before  after")
+    for target in args.angles:
+        for mode in args.modes:
+            trials = [run_rotation_trial(target, mode, args.seed + k, vision=args.vision,
+                                         lab=lab) for k in range(args.trials)]
+            s = summarise(trials, vision=args.vision)
+            before = TABLE1_BEFORE_DEG.get(int(target))
+            after = TABLE1_AFTER_DEG.get(int(target))
+            paper = (f"{before:14.2f} {after:6.2f}" if before is not None and after is not None
+                     else "")
+            truth = (f" {summarise(trials).mean_error_deg:8.2f}°" if args.vision else "")
+            print(f"{target:6.0f}° {mode:>8} {s.mean_error_deg:8.2f}° {s.mean_abs_error_deg:9.2f}° "
+                  f"{s.std_error_deg:5.2f}°{truth}  {paper}")
+    return 0
+
+
+
+def _cmd_sim_render(args: argparse.Namespace) -> int:
+    from experiments.scenes import render_scene
+
+    out = args.out or f"out/render-{args.scene}"
+    try:
+        result = render_scene(args.scene, out, seed=args.seed, seconds=args.seconds,
+                              mp4=not args.no_mp4)
+    except (ValueError, OSError) as exc:
+        print(f"smallsize sim render: {exc}", file=sys.stderr)
+        return 2
+    print(f"{result.frames} frames ({result.seconds:g} s at 60 fps) → {result.out_dir}/"
+          "{video.avi, video.mp4, calibration.yaml, truth.csv}")
+    return 0
+
+
+
+def _register_sim_config(sim_sub: argparse._SubParsersAction) -> None:
+    """Add ``config dump`` and ``config check`` to the ``smallsize sim`` subcommands."""
+    config = sim_sub.add_parser("config", help="simulator parameters: robot as built, sensors, "
+                                "ball, camera (TOML)")
+    config_sub = config.add_subparsers(dest="sim_config_command", metavar="ACTION")
+    dump = config_sub.add_parser("dump", help="write the default simulator parameters as "
+                                 "commented TOML")
+    dump.add_argument("--out", help="file to write (default: stdout)")
+    dump.set_defaults(func=_cmd_dump)
+    check = config_sub.add_parser("check", help="validate a simulator parameter file and "
+                                  "summarise it")
+    check.add_argument("file")
+    check.set_defaults(func=_cmd_check)
+
+
+def _cmd_dump(args: argparse.Namespace) -> int:
+    from sim2d.config import SimConfig, sim_config_to_toml
+
+    return write_text_output(sim_config_to_toml(SimConfig()), args.out, "sim config dump")
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from sim2d.config import load_sim_config
+
+    try:
+        cfg = load_sim_config(args.file)
+    except (OSError, ValueError) as exc:
+        print(f"{args.file}: {exc}", file=sys.stderr)
+        return 2
+    errors = cfg.robot.errors
+    gyro = cfg.sensors.gyro
+    cam = cfg.camera
+    print(f"{args.file}: ok")
+    print(f"  robot:   {cfg.robot.chassis.mass_kg:g} kg, wheel radius error "
+          f"{100.0 * errors.radius_mean:+.2f} % (± {100.0 * errors.radius_std:.2f} % per wheel), "
+          f"contact distance error {100.0 * errors.distance_mean:+.2f} %")
+    print(f"  gyro:    noise {math.degrees(gyro.noise_density_rad_s_rthz):.4g} °/s/√Hz, "
+          f"scale error σ {100.0 * gyro.scale_factor_error_std:.2f} %")
+    print(f"  compass: deviation amplitude {cfg.sensors.compass.deviation_amplitude_deg:g}°")
+    print(f"  camera:  {cam.width_px} × {cam.height_px} px at {cam.fps:g} fps, "
+          f"{cam.camera_xyz_m[2]:g} m above the floor")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``sim`` (``config``, ``turn``, ``render``) to the ``smallsize`` subcommands."""
+
+    simp = sub.add_parser("sim", help="simulator scenarios")
+    sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")
+    _register_sim_config(sim_sub)
+    turn = sim_sub.add_parser("turn", help="rotate in place and report the heading error "
+                              "per estimator (the paper's Table 1, from simulator truth)")
+    turn.add_argument("--angles", type=float, nargs="+", default=[90, 180, 270, 360],
+                      help="counter-clockwise turns, degrees")
+    turn.add_argument("--modes", nargs="+", default=["encoder", "fusion", "kalman"],
+                      choices=["encoder", "fusion", "kalman"])
+    turn.add_argument("--trials", type=int, default=3, help="trials per angle and mode")
+    turn.add_argument("--seed", type=int, default=0, help="seed of the first trial")
+    turn.add_argument("--vision", action="store_true",
+                      help="measure through the overhead camera and vision (truth beside it)")
+    turn.add_argument("--sim", metavar="SIM.toml", help="simulator configuration (TOML)")
+    turn.add_argument("--robot", metavar="ROBOT.toml", help="controller configuration (TOML)")
+    turn.add_argument("--design", metavar="ROBOT.toml",
+                      help="geometry the robot was built to (default: --robot's)")
+    turn.set_defaults(func=_cmd_sim_turn)
+    from experiments.scenes import SCENES
+
+    render = sim_sub.add_parser(
+        "render", help="render a scripted scene: video + calibration + truth",
+        description="Scenes: " + "; ".join(f"{s.name}: {s.description}" for s in SCENES.values()))
+    render.add_argument("scene", choices=sorted(SCENES))
+    render.add_argument("--out", help="output folder (default out/render-SCENE)")
+    render.add_argument("--seed", type=int, default=1)
+    render.add_argument("--seconds", type=float, default=None, help="length (scene default)")
+    render.add_argument("--no-mp4", action="store_true", help="skip the viewing copy")
+    render.set_defaults(func=_cmd_sim_render)
