@@ -157,12 +157,14 @@ class DefenseArea:
         dy = max(abs(y_m) - self.half_width_m, 0.0)
         return math.hypot(du, dy)
 
+    def nearest_local(self, u_m: float, v_m: float) -> tuple[float, float]:
+        """The point of the rectangle nearest to area coordinates (u, v), in area coordinates, m."""
+        return (min(max(u_m, self.u_min_m), self.u_max_m),
+                min(max(v_m, -self.half_width_m), self.half_width_m))
+
     def nearest_point(self, x_m: float, y_m: float) -> Point:
         """The point of the rectangle nearest to (x_m, y_m) (itself when inside), m."""
-        u, v = self.local(x_m, y_m)
-        qu = min(max(u, self.u_min_m), self.u_max_m)
-        qv = min(max(v, -self.half_width_m), self.half_width_m)
-        return self.to_world(qu, qv)
+        return self.to_world(*self.nearest_local(*self.local(x_m, y_m)))
 
     def grown(self, margin_m: float) -> DefenseArea:
         """The rectangle grown by ``margin_m`` on every side (negative shrinks it).

@@ -111,7 +111,6 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``reproduce`` to the ``smallsize`` subcommands."""
     rep = sub.add_parser("reproduce", help="the paper's experiments with and without fusion, "
@@ -130,3 +129,4 @@ def register(sub: argparse._SubParsersAction) -> None:
     rep.add_argument("--design", metavar="ROBOT.toml",
                      help="the controller TOML whose geometry the robot was built to "
                      "(default: --robot's; give the nominal file when --robot is calibrated)")
+    rep.set_defaults(func=_cmd_reproduce)

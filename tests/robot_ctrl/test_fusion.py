@@ -164,3 +164,47 @@ def test_headings_crossing_pi_never_jump():
 
 def test_cutoff_documented():
     assert EstimatorConfig(complementary_gain_per_s=2 * math.pi).cutoff_hz == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("mode", ["fusion", "kalman"])
+@pytest.mark.parametrize("truth_deg", [179.0, 179.9, -179.9, -179.0])
+def test_compass_readings_across_pi_pull_the_short_way(mode, truth_deg):
+    """A robot standing at ±180° reads compass samples on both sides of the wrap
+    (noise of ±0.5° around the truth): the compass error must be wrapped
+    (wrap(θmag − θ̂)), or a sample on the far side pulls the estimate 360° the
+    wrong way (an unwrapped error kept fusion 180° off for seconds).
+
+    Measured: max |estimate − truth| 0.12° for fusion (it averages the ±0.5°
+    readings), 0.00° for kalman (at rest with a still gyro it keeps the reset
+    heading); bound 1°. With the error unwrapped, fusion at ±179.9° fails.
+    """
+    est = make_estimator(mode, RobotParams(), EstimatorConfig(), dt_s=DT)
+    truth = math.radians(truth_deg)
+    est.reset(truth)
+    rng = random.Random(11)
+    worst = 0.0
+    for k in range(140 * 10):
+        compass = None
+        if k % 7 == 0:  # 20 Hz
+            reading = truth + math.radians(rng.uniform(-0.5, 0.5))
+            compass = math.atan2(math.sin(reading), math.cos(reading))
+        theta = est.update(SensorSample(_wheels_for_rate(0.0), 0.0, compass))
+        assert -math.pi <= theta < math.pi
+        worst = max(worst, abs(math.atan2(math.sin(theta - truth), math.cos(theta - truth))))
+    assert math.degrees(worst) < 1.0
+
+
+def test_turning_through_pi_with_the_compass_on_stays_on_the_truth():
+    """Turn at 0.5 rad/s through ±π for 12 s with a perfect compass at 20 Hz: the
+    estimate follows the truth across the wrap (measured max 3e-12°; bound 0.2°)."""
+    est = make_estimator("fusion", RobotParams(), EstimatorConfig(), dt_s=DT)
+    truth = math.radians(150.0)
+    est.reset(truth)
+    worst = 0.0
+    for k in range(140 * 12):
+        truth += 0.5 * DT
+        wrapped = math.atan2(math.sin(truth), math.cos(truth))
+        compass = wrapped if k % 7 == 0 else None
+        theta = est.update(SensorSample(_wheels_for_rate(0.5), 0.5, compass))
+        worst = max(worst, abs(math.atan2(math.sin(theta - wrapped), math.cos(theta - wrapped))))
+    assert math.degrees(worst) < 0.2
