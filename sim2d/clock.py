@@ -12,13 +12,24 @@ lasts.
     camera      60 Hz = 840 / 14
     compass     20 Hz = 840 / 42
     strategy    60 Hz = 840 / 14
+
+The simulator (:class:`sim2d.World`) owns time: it holds the one :class:`Clock` and one
+:class:`Scheduler` on which each part declares its :class:`Periodic` rate
+once (the controller, the compass, then every callback attached with
+``World.add_periodic``: camera, strategy, scripts), and at every tick it asks
+:meth:`Scheduler.due` which parts run. No other module tests ticks against a
+period itself.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Final
+from typing import TYPE_CHECKING, Final, overload
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
 
 __all__ = [
     "BASE_RATE_HZ",
@@ -28,7 +39,10 @@ __all__ = [
     "DT_S",
     "STRATEGY_PERIOD_TICKS",
     "Clock",
+    "Part",
     "Periodic",
+    "Scheduler",
+    "tick_time_s",
     "ticks_for",
 ]
 
@@ -58,6 +72,19 @@ def _require_int(name: str, value: object) -> int:
     return value
 
 
+@overload
+def tick_time_s(tick: int) -> float: ...
+@overload
+def tick_time_s(tick: NDArray[np.int64]) -> NDArray[np.float64]: ...
+def tick_time_s(tick: int | NDArray[np.int64]) -> float | NDArray[np.float64]:
+    """Time (s) of a tick, or of an integer array of ticks: ``tick * DT_S``.
+
+    Evaluated as ``tick / BASE_RATE_HZ``, one correctly rounded division, so
+    whole seconds are exact; every event time in sim2d comes from here.
+    """
+    return tick / BASE_RATE_HZ
+
+
 def ticks_for(seconds: float) -> int:
     """Number of base ticks closest to a duration.
 
@@ -85,6 +112,10 @@ class Periodic:
 
     The event fires at ticks ``offset_ticks + k * period_ticks`` for
     ``k = 0, 1, 2, ...``; its times are ``(offset_ticks + k * period_ticks) * DT_S``.
+
+    The index it is asked about is normally the base tick; a part that
+    already runs on a coarser grid may decimate its own counter with one
+    (a camera rendering every n-th frame slot: ``Periodic(n).fires(slot)``).
 
     Attributes:
         period_ticks: period (ticks), >= 1.
@@ -124,6 +155,16 @@ class Periodic:
             raise ValueError(f"tick must be >= 0, got {tick}")
         return tick % self.period_ticks == self.offset_ticks
 
+    def within(self, other: Periodic) -> bool:
+        """True if every firing of this event is also a firing of ``other``.
+
+        That is ``other.period_ticks`` divides ``period_ticks`` and
+        ``offset_ticks ≡ other.offset_ticks (mod other.period_ticks)``: e.g. the
+        compass (42) is sampled within the controller's periods (6).
+        """
+        return (self.period_ticks % other.period_ticks == 0
+                and self.offset_ticks % other.period_ticks == other.offset_ticks)
+
     def _fired_before(self, tick: int) -> int:
         """Number of firings in ``[0, tick)``: ``max(0, ceil((tick - offset) / period))``."""
         if tick <= self.offset_ticks:
@@ -156,6 +197,61 @@ class Periodic:
         return self.offset_ticks + k * self.period_ticks
 
 
+@dataclass(frozen=True, slots=True, eq=False)
+class Part:
+    """One periodic part declared on a :class:`Scheduler`.
+
+    A handle compared by identity (two parts may share a name and a rate).
+
+    Attributes:
+        name: what the part is, for diagnostics ("controller", "camera", ...).
+        rate: when it runs on the tick grid.
+    """
+
+    name: str
+    rate: Periodic
+
+    def __repr__(self) -> str:
+        return (f"Part({self.name!r}, period_ticks={self.rate.period_ticks}, "
+                f"offset_ticks={self.rate.offset_ticks})")
+
+
+class Scheduler:
+    """The periodic parts of one simulation, each declared once on the one clock.
+
+    As in Drake, every part declares its own period and offset (integer
+    ticks); the simulator owning time asks, at tick ``k``, which parts are due
+    (those with ``k = offset + j·period``) and runs them. Parts come back in
+    the order they were declared.
+    """
+
+    __slots__ = ("_parts",)
+
+    def __init__(self) -> None:
+        self._parts: list[Part] = []
+
+    def declare(self, name: str, period_ticks: int, offset_ticks: int = 0) -> Part:
+        """Declare a part running every ``period_ticks`` (>= 1) ticks from
+        ``offset_ticks`` (``0 <= offset < period``); returns its handle."""
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"name must be a non-empty str, got {name!r}")
+        part = Part(name, Periodic(period_ticks, offset_ticks))
+        self._parts.append(part)
+        return part
+
+    @property
+    def parts(self) -> tuple[Part, ...]:
+        """Every declared part, in declaration order."""
+        return tuple(self._parts)
+
+    def due(self, tick: int) -> tuple[Part, ...]:
+        """The parts that run at ``tick`` (>= 0), in declaration order."""
+        return tuple(part for part in self._parts if part.rate.fires(tick))
+
+    def __repr__(self) -> str:
+        return f"Scheduler({self._parts!r})"
+
+
 class Clock:
     """The simulation clock: an integer tick count at ``BASE_RATE_HZ``.
 
@@ -180,8 +276,8 @@ class Clock:
 
     @property
     def time_s(self) -> float:
-        """Current time (s): ``tick * DT_S``."""
-        return self._tick / BASE_RATE_HZ
+        """Current time (s): ``tick * DT_S``, see :func:`tick_time_s`."""
+        return tick_time_s(self._tick)
 
     def advance(self, n: int = 1) -> int:
         """Advance by ``n`` >= 0 ticks and return the new tick."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim2d.clock import BASE_RATE_HZ
+from sim2d.clock import tick_time_s
 
 
 def log_width(wheel_count: int) -> int:
@@ -77,5 +77,5 @@ class RobotLog:
         command = take(3)
         true_wheels = take(nw)
         true_body = take(3)
-        return cls(tick, tick / BASE_RATE_HZ, x, y, theta, theta_u, estimate, wheels, gyro,
+        return cls(tick, tick_time_s(tick), x, y, theta, theta_u, estimate, wheels, gyro,
                    compass, setpoints, voltages, current, command, true_wheels, true_body)

@@ -12,9 +12,13 @@ Scripting API (experiments, matches, users' own scenarios and tests)::
     pose = world.robot_truth("blue", 0)      # Pose2D, the physical truth
     est = world.robot_estimate("blue", 0)    # heading the robot believes, rad
 
-One tick is 1/840 s. Every tick: periodic parts that are due run (each
-robot's controller every 6 ticks, after its sensors are sampled; the compass
-every 42; user callbacks at their own periods), then motors and wheel
+One tick is 1/840 s. The world owns the one :class:`~sim2d.clock.Clock` and
+a :class:`~sim2d.clock.Scheduler` on which every periodic part is declared
+once: the robots' controller (every 6 ticks), the compass (every 42, sampled
+within the controller's period), then each callback attached with
+:meth:`World.add_periodic` (the camera every 14, strategy, scripts), in the
+order attached. Every tick: the parts that are due run (the controllers
+first, after their sensors are sampled; then the callbacks), then motors and wheel
 traction act on the chassis (:func:`sim2d.kernels.wheel_traction_step`),
 the ball feels the carpet, and pymunk integrates the bodies and resolves
 contacts. Every first contact of two bodies becomes an :class:`Event`.
@@ -47,10 +51,13 @@ from sim2d import kernels
 from sim2d.actuators import actuate_ball
 from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams, BallState
 from sim2d.clock import (
-    BASE_RATE_HZ,
     COMPASS_PERIOD_TICKS,
     CONTROL_PERIOD_TICKS,
-    Periodic,
+    DT_S,
+    Clock,
+    Part,
+    Scheduler,
+    tick_time_s,
     ticks_for,
 )
 from sim2d.events import Event
@@ -75,7 +82,6 @@ from sim2d.sensors import (
 )
 from vision.field import TEAMS, Field
 
-DT_S = 1.0 / BASE_RATE_HZ
 _WALL_RADIUS_M = 0.005
 _COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
 
@@ -105,7 +111,7 @@ class _Robot:
 
     def __init__(self, team: str, robot_id: int, index: int, body: pymunk.Body,
                  shape: pymunk.Shape, spec: SimRobotSpec, build: RobotBuild,
-                 config: ControllerConfig, mode: str) -> None:
+                 config: ControllerConfig, mode: str, control_period_s: float) -> None:
         self.team = team
         self.robot_id = robot_id
         self.index = index
@@ -118,12 +124,12 @@ class _Robot:
         self.mode = mode
         n = config.robot.wheel_count
         self.controller = HeadingController(mode, config.robot, config.estimator,
-                                            dt_s=CONTROL_PERIOD_TICKS * DT_S, gains=config.gains)
+                                            dt_s=control_period_s, gains=config.gains)
         self.controller.reset(wrap(body.angle))
         self.hardware = SimHardware(n)
         self.radio = SimRadio()
         self.loop = ControlLoop(self.controller, self.hardware, self.radio,
-                                period_s=CONTROL_PERIOD_TICKS * DT_S)
+                                period_s=control_period_s)
         self.kick_speed_mps = 0.0
         self.dribbler_on = False
 
@@ -152,11 +158,20 @@ class World:
         self.log_enabled = log
         ss = np.random.SeedSequence(self.seed)
         self._ss_builds, self._ss_gyro, self._ss_compass = ss.spawn(3)
-        self.tick = 0
+        self.clock = Clock()
+        # Every periodic part declares its rate once, on the one scheduler.
+        self._scheduler = Scheduler()
+        self._control = self._scheduler.declare("controller", CONTROL_PERIOD_TICKS)
+        self._compass_part = self._scheduler.declare("compass", COMPASS_PERIOD_TICKS)
+        if not self._compass_part.rate.within(self._control.rate):
+            raise ValueError("compass: its samples must fall on controller ticks")
+        # Control period (s) as ticks·DT_S, the value the controllers always ran with
+        # (6·(1/840) differs from 6/840 = rate.period_s in the last bit).
+        self._control_period_s = self._control.rate.period_ticks * DT_S
+        self._callbacks: dict[Part, Callable[[World], None]] = {}
         self._events: list[Event] = []
         self._robots: list[_Robot] = []
         self._by_key: dict[tuple[str, int], _Robot] = {}
-        self._periodic: list[tuple[Periodic, Callable[[World], None]]] = []
         self._started = False
         self._names: dict[int, str] = {}
 
@@ -248,7 +263,8 @@ class World:
         if ball_xy is not None and shape.point_query(ball_xy).distance < self.ball_params.radius_m:
             raise ValueError("x_m, y_m: robot overlaps the ball")
         self.space.add(body, shape)
-        robot = _Robot(team, robot_id, len(self._robots), body, shape, spec, build, config, mode)
+        robot = _Robot(team, robot_id, len(self._robots), body, shape, spec, build, config, mode,
+                       self._control_period_s)
         self._robots.append(robot)
         self._by_key[(team, robot_id)] = robot
         self._names[body.id] = robot.name
@@ -305,12 +321,27 @@ class World:
         self.space.reindex_shapes_for_body(body)
 
     def add_periodic(self, period_ticks: int, callback: Callable[[World], None],
-                     offset_ticks: int = 0) -> None:
-        """Call ``callback(world)`` every ``period_ticks`` ticks (camera, strategy, scripts).
+                     offset_ticks: int = 0, name: str | None = None) -> Part:
+        """Declare a periodic part: ``callback(world)`` at ticks
+        ``offset_ticks + j·period_ticks`` (camera, strategy, scripts).
 
-        It runs at the start of a due tick, after the robots' controllers.
+        It runs at the start of a due tick, after the robots' controllers and
+        after the callbacks attached before it.
+
+        Args:
+            period_ticks: period (840 Hz ticks), >= 1.
+            callback: called with the world.
+            offset_ticks: first tick, ``0 <= offset_ticks < period_ticks``.
+            name: what the part is, for diagnostics (default: the callback's name).
+
+        Returns:
+            The part's handle, as listed by :attr:`periodic_parts`.
         """
-        self._periodic.append((Periodic(period_ticks, offset_ticks), callback))
+        if name is None:
+            name = getattr(callback, "__qualname__", None) or type(callback).__name__
+        part = self._scheduler.declare(name, period_ticks, offset_ticks)
+        self._callbacks[part] = callback
+        return part
 
     # -------------------------------------------------------------- commands
 
@@ -354,9 +385,20 @@ class World:
     # --------------------------------------------------------------- queries
 
     @property
+    def tick(self) -> int:
+        """Ticks (1/840 s) since the start, from the world's one clock."""
+        return self.clock.tick
+
+    @property
     def time_s(self) -> float:
         """Simulated time, ``tick / 840`` s."""
-        return self.tick / BASE_RATE_HZ
+        return self.clock.time_s
+
+    @property
+    def periodic_parts(self) -> tuple[Part, ...]:
+        """Every periodic part declared on the world's clock, in order: the
+        controller, the compass, then the :meth:`add_periodic` callbacks."""
+        return self._scheduler.parts
 
     @property
     def events(self) -> tuple[Event, ...]:
@@ -447,7 +489,8 @@ class World:
         try:
             return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
         except (pickle.PicklingError, TypeError, AttributeError) as exc:
-            names = ", ".join(getattr(cb, "__qualname__", repr(cb)) for _, cb in self._periodic)
+            names = ", ".join(getattr(cb, "__qualname__", repr(cb))
+                              for cb in self._callbacks.values())
             raise ValueError(f"snapshot: the world holds something that cannot be pickled "
                              f"({exc}); periodic callbacks: {names or 'none'}") from None
 
@@ -541,7 +584,7 @@ class World:
             believed_counts = np.array([r.config.robot.encoder_counts_per_rev
                                         * r.config.robot.gear_ratio for r in self._robots])
             self._speed_per_count = (counts_to_speed_mps(
-                np.ones((n, nw)), 1.0, 1.0, CONTROL_PERIOD_TICKS * DT_S)
+                np.ones((n, nw)), 1.0, 1.0, self._control_period_s)
                 * (self._nominal_radius / believed_counts)[:, None])
         self._buf_get = pmb.Buffer()
         self._buf_set = pmb.Buffer()
@@ -601,10 +644,12 @@ class World:
             if br >= 0:
                 self._ball_vel[0, 0] = data[br, self._col_vel]
                 self._ball_vel[0, 1] = data[br, self._col_vel + 1]
-        if self._n and k % CONTROL_PERIOD_TICKS == 0:
-            self._run_controllers(k)
-        for periodic, callback in self._periodic:
-            if periodic.fires(k):
+        due = self._scheduler.due(k)
+        if self._n and self._control in due:
+            self._run_controllers(k, self._compass_part in due)
+        for part in due:
+            callback = self._callbacks.get(part)
+            if callback is not None:
                 callback(self)
         if self._n:
             kernels.wheel_traction_step(self._bodyv, self._angle, self._wheel, self._geom,
@@ -632,14 +677,15 @@ class World:
             self._buf_set.set_float_buf(out)
             pmb.set_space_bodies(self.space, self._set_flags, self._buf_set)
         self.space.step(DT_S)
-        self.tick = k + 1
+        self.clock.advance()
 
     def _any_ball_actuator(self) -> bool:
         return any(r.dribbler_on or r.kick_speed_mps > 0.0 for r in self._robots)
 
-    def _run_controllers(self, k: int) -> None:
-        """Sample every robot's sensors, run its controller, latch its voltages."""
-        period_s = CONTROL_PERIOD_TICKS * DT_S
+    def _run_controllers(self, k: int, compass_due: bool) -> None:
+        """Sample every robot's sensors (the compass only when ``compass_due``),
+        run its controller, latch its voltages."""
+        period_s = self._control_period_s
         counts = self._encoders.read(self._wheel[:, :, 1])
         # v = Δn·2π·r_nominal / (counts per wheel turn · T)
         speeds = counts * self._speed_per_count
@@ -648,12 +694,12 @@ class World:
                                current)
         gyro = self._gyro.sample(true_rate)
         compass_l = None
-        if k % COMPASS_PERIOD_TICKS == 0:
+        if compass_due:
             # The compass model already reports the world-frame heading the robot's
             # driver computes from the raw reading (raw − compass_offset_rad).
             compass = self._compass.sample(self._angle, current)
             compass_l = [wrap(c) for c in compass.tolist()]
-        now_s = k / BASE_RATE_HZ
+        now_s = tick_time_s(k)
         speeds_l = speeds.tolist()
         gyro_l = gyro.tolist()
         logging = self.log_enabled
@@ -699,7 +745,7 @@ class World:
                                   self._ball_vel[0], self._ball_spin[0], r.kick_speed_mps,
                                   r.dribbler_on, DT_S)
             if kicked is not None:
-                self._events.append(Event(k, k / BASE_RATE_HZ, "kick", r.name, "ball", kicked))
+                self._events.append(Event(k, tick_time_s(k), "kick", r.name, "ball", kicked))
                 r.kick_speed_mps = 0.0
 
     def _on_post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -712,8 +758,8 @@ class World:
         a, b = arbiter.shapes
         na = self._names.get(a.body.id, "wall")
         nb = self._names.get(b.body.id, "wall")
-        self._events.append(Event(self.tick, self.tick / BASE_RATE_HZ, "collision", na, nb,
-                                  float(impulse)))
+        k = self.tick
+        self._events.append(Event(k, tick_time_s(k), "collision", na, nb, float(impulse)))
 
 
 __all__ = ["DT_S", "TEAMS", "SensorSuite", "World"]

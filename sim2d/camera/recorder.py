@@ -10,7 +10,7 @@ import numpy as np
 
 from sim2d.camera.model import CameraParams
 from sim2d.camera.render import BallView, FrameRenderer, RobotView
-from sim2d.clock import BASE_RATE_HZ
+from sim2d.clock import Periodic, tick_time_s
 from vision.io import TruthRow, write_truth_csv
 
 
@@ -77,7 +77,9 @@ class CameraRecorder:
                         opened.release()
                     raise OSError(f"{self.out_dir / name}: cannot open a {fourcc} video writer")
                 self._writers.append(writer)
-        world.add_periodic(self.params.period_ticks, self.capture)  # type: ignore[attr-defined]
+        # The camera declares its own rate on the world's clock.
+        world.add_periodic(self.params.period_ticks, self.capture,  # type: ignore[attr-defined]
+                           name="camera")
 
     def restart_slots(self) -> None:
         """Count frame slots from 0 again (the next enabled slot is rendered)."""
@@ -92,10 +94,10 @@ class CameraRecorder:
             raise ValueError(f"frame_stride: must be an integer >= 1, got {stride!r}")
         slot = self._slot
         self._slot += 1
-        if slot % stride:
+        if not Periodic(stride).fires(slot):  # every stride-th slot, from slot 0
             return
         w = world
-        t_s = w.tick / BASE_RATE_HZ  # type: ignore[attr-defined]
+        t_s = tick_time_s(w.tick)  # type: ignore[attr-defined]
         robots = []
         for team, rid in w.robots():  # type: ignore[attr-defined]
             pose = w.robot_truth(team, rid)  # type: ignore[attr-defined]

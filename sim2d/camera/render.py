@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from sim2d.camera import kernels
+from sim2d.camera import raster
 from sim2d.camera.model import CameraImperfections, MarkerColors
 from sim2d.robot import ChassisParams
 from vision.calibration import CameraCalibration
@@ -216,7 +216,7 @@ class FrameRenderer:
             if box is None:
                 continue
             u0, v0, u1, v1 = box
-            kernels.paint_robot(frame, self._p0, self._ph, self._scale, self._gain, u0, v0, u1,
+            raster.paint_robot(frame, self._p0, self._ph, self._scale, self._gain, u0, v0, u1,
                                 v1, r.x_m, r.y_m, r.theta_rad, ch.radius_m, ch.front_flat_m,
                                 top, side, self._dots(r.team, r.robot_id))
             boxes.append(box)
@@ -225,7 +225,7 @@ class FrameRenderer:
             if box is None:
                 continue
             u0, v0, u1, v1 = box
-            kernels.paint_ball(frame, self._p0, self._ph, self._scale, self._gain, u0, v0, u1,
+            raster.paint_ball(frame, self._p0, self._ph, self._scale, self._gain, u0, v0, u1,
                                v1, b.x_m, b.y_m, BALL_RADIUS_M, BALL_RADIUS_M,
                                self.robot_height_m, self._marker_bgr["orange"])
             boxes.append(box)

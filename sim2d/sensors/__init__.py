@@ -1,14 +1,17 @@
-"""Simulated robot sensors: wheel encoders, yaw gyro, digital compass, and their statistics.
+"""Simulated robot sensors: wheel encoders, yaw gyro, digital compass, and the Allan deviation.
+
+The Allan deviation (:mod:`sim2d.sensors.allan`) is the statistic the gyro's
+noise parameters are defined by and checked against.
 
 Every model is vectorised over robots, takes a frozen parameter dataclass
 (SI units, with ``ideal()`` presets for the stochastic ones) and, where it is
 random, its own ``numpy.random.Generator``.
 """
 
+from sim2d.sensors.allan import allan_deviation
 from sim2d.sensors.compass import CompassModel, CompassParams
 from sim2d.sensors.encoders import EncoderBank, EncoderParams, counts_to_speed_mps
 from sim2d.sensors.gyro import GyroModel, GyroParams
-from sim2d.sensors.stats import allan_deviation
 
 __all__ = [
     "CompassModel",

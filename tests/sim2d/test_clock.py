@@ -1,4 +1,4 @@
-"""Tests for sim2d.clock: tick rates, periodic events, time without drift."""
+"""Tests for sim2d.clock: tick rates, periodic events, the scheduler, time without drift."""
 
 from __future__ import annotations
 
@@ -17,6 +17,8 @@ from sim2d.clock import (
     STRATEGY_PERIOD_TICKS,
     Clock,
     Periodic,
+    Scheduler,
+    tick_time_s,
     ticks_for,
 )
 
@@ -140,3 +142,64 @@ def test_clock_validation_names_the_parameter() -> None:
         Clock(tick=-1)
     with pytest.raises(ValueError, match="n must"):
         Clock().advance(-1)
+
+
+def test_scheduler_says_which_parts_are_due_in_declaration_order() -> None:
+    schedule = Scheduler()
+    control = schedule.declare("controller", CONTROL_PERIOD_TICKS)
+    compass = schedule.declare("compass", COMPASS_PERIOD_TICKS)
+    camera = schedule.declare("camera", CAMERA_PERIOD_TICKS, offset_ticks=3)
+    assert schedule.parts == (control, compass, camera)
+    assert schedule.due(0) == (control, compass)
+    assert schedule.due(3) == (camera,)
+    assert schedule.due(1) == ()
+    assert schedule.due(42) == (control, compass)
+    assert schedule.due(45) == (camera,)
+    counts = {part.name: 0 for part in schedule.parts}
+    for tick in range(TEN_SECONDS_TICKS):
+        for part in schedule.due(tick):
+            assert part.rate.fires(tick)
+            counts[part.name] += 1
+    assert counts == {"controller": 1400, "compass": 200, "camera": 600}
+
+
+def test_scheduler_parts_are_handles_compared_by_identity() -> None:
+    schedule = Scheduler()
+    a = schedule.declare("camera", 14)
+    b = schedule.declare("camera", 14)
+    assert a is not b and a != b
+    assert schedule.due(14) == (a, b)
+    assert "camera" in repr(a) and "period_ticks=14" in repr(a)
+
+
+def test_scheduler_validation() -> None:
+    schedule = Scheduler()
+    with pytest.raises(ValueError, match="name"):
+        schedule.declare("", 6)
+    with pytest.raises(ValueError, match="offset_ticks"):
+        schedule.declare("camera", 14, offset_ticks=14)
+    schedule.declare("controller", 6)
+    with pytest.raises(ValueError, match="tick must be >= 0"):
+        schedule.due(-1)
+
+
+def test_within_means_every_firing_is_also_a_firing_of_the_other() -> None:
+    control = Periodic(CONTROL_PERIOD_TICKS)
+    assert Periodic(COMPASS_PERIOD_TICKS).within(control)
+    assert Periodic(COMPASS_PERIOD_TICKS, 12).within(control)
+    assert not Periodic(COMPASS_PERIOD_TICKS, 1).within(control)
+    assert not Periodic(CAMERA_PERIOD_TICKS).within(control)
+    assert Periodic(12, 7).within(Periodic(6, 1))
+    for event, other in [(Periodic(42, 12), control), (Periodic(14), control),
+                         (Periodic(12, 7), Periodic(6, 1))]:
+        brute = all(other.fires(t) for t in range(420) if event.fires(t))
+        assert event.within(other) == brute
+
+
+def test_tick_time_s_is_one_division_for_ints_and_arrays() -> None:
+    np = pytest.importorskip("numpy")
+    assert tick_time_s(8400) == 10.0
+    assert tick_time_s(6) == 6 / BASE_RATE_HZ
+    ticks = np.arange(0, 10 * BASE_RATE_HZ, 7, dtype=np.int64)
+    assert np.array_equal(tick_time_s(ticks), ticks / BASE_RATE_HZ)
+    assert Clock(8400).time_s == tick_time_s(8400)

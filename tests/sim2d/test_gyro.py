@@ -1,4 +1,4 @@
-"""Tests for sim2d.sensors.gyro and the Allan deviation in sim2d.sensors.stats."""
+"""Tests for sim2d.sensors.gyro and the Allan deviation in sim2d.sensors.allan."""
 
 from __future__ import annotations
 

@@ -158,6 +158,42 @@ def test_each_rate_fires_the_right_number_of_times():
     assert np.all(np.diff(log.tick) == 6)
 
 
+def test_every_periodic_part_is_declared_on_the_one_clock():
+    w = _world()
+    calls = []
+    first = w.add_periodic(14, lambda world: calls.append(("first", world.tick)), name="strategy")
+    second = w.add_periodic(7, lambda world: calls.append(("second", world.tick)), offset_ticks=3)
+    parts = w.periodic_parts
+    assert [p.name for p in parts][:2] == ["controller", "compass"]
+    assert [(p.rate.period_ticks, p.rate.offset_ticks) for p in parts] == [
+        (6, 0), (42, 0), (14, 0), (7, 3)]
+    assert parts[2:] == (first, second) and first.name == "strategy"
+    assert "lambda" in second.name                     # default name: the callback's
+    w.step(18)
+    assert calls == [("first", 0), ("second", 3), ("second", 10), ("first", 14),
+                     ("second", 17)]                   # declaration order within a tick
+    log = w.robot_log("blue", 0)
+    assert log.tick.tolist() == [0, 6, 12]
+    assert np.isnan(log.compass_rad).tolist() == [False, True, True]
+
+
+def test_callbacks_run_after_the_controllers_of_the_same_tick():
+    w = _world()
+    seen = []
+    w.add_periodic(6, lambda world: seen.append(len(world.robot_log("blue", 0).tick)))
+    w.step(13)
+    assert seen == [1, 2, 3]
+
+
+def test_camera_declares_itself_as_a_part():
+    from sim2d.camera import CameraParams, CameraRecorder
+
+    w = _world()
+    CameraRecorder(w, CameraParams())
+    assert [p.name for p in w.periodic_parts] == ["controller", "compass", "camera"]
+    assert w.periodic_parts[-1].rate.period_ticks == 14
+
+
 @pytest.mark.parametrize(("mode", "lo", "hi"), [("encoder", 4.0, 20.0), ("fusion", -2.0, 2.0)])
 def test_as_built_360_turn(mode, lo, hi):
     misses = []

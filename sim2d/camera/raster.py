@@ -1,4 +1,4 @@
-"""Compiled per-pixel painting of robots and balls (numba), over small image regions.
+"""Rasterisation: compiled per-pixel painting of robots and balls (numba), over small regions.
 
 Each image pixel has two precomputed world points on its viewing ray: ``P0``
 on the floor (z = 0) and ``Ph`` on the marker plane (z = h). Along a ray the

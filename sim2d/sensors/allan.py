@@ -1,4 +1,4 @@
-"""Sensor statistics: the overlapping Allan deviation.
+"""The overlapping Allan deviation: the statistic that characterises a sensor's noise.
 
 For rate samples ``y[0..N−1]`` at period τ₀, with the integrated angle
 ``x[j] = τ₀ · Σ_{i<j} y[i]`` (``x[0] = 0``) and ``τ = m·τ₀``::
