@@ -55,20 +55,24 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from robot_ctrl import MotionCommand, wrap
-from sim2d import ChassisParams
-from sim2d.clock import BASE_RATE_HZ, STRATEGY_PERIOD_TICKS
 from strategy.trajectory import BangBang2D
-from strategy.types import RobotObservation, WorldState, attack_sign, world_to_robot_velocity
+from strategy.types import (
+    RobotObservation,
+    RobotShape,
+    WorldState,
+    attack_sign,
+    world_to_robot_velocity,
+)
+from vision.field import Field
 
-FRAME_S = STRATEGY_PERIOD_TICKS / BASE_RATE_HZ
-"""One strategy step, s (a command is sent every 14 ticks of the 840 Hz clock)."""
-ROBOT_RADIUS_M = ChassisParams().radius_m
-"""Radius of every robot, m (the simulator's chassis; SSL rules: ≤ 0.09 m)."""
+FRAME_S = 1.0 / 60.0
+"""Default strategy step, s (one command per camera frame at 60 Hz):
+:attr:`NavConfig.frame_period_s` unless the team is configured otherwise."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -89,7 +93,8 @@ class NavConfig:
     """Settings of :class:`Navigator` (SI units).
 
     Attributes:
-        robot_radius_m: radius of every robot (SSL ≤ 0.09 m).
+        shape: the team's own robot (its radius is every robot's: SSL ≤ 0.09 m).
+        frame_period_s: one strategy step, s (a command per step).
         clearance_m: gap kept between two robots' hulls.
         horizon_s: how far ahead trajectories are checked.
         check_dt_s: sampling step of the collision check.
@@ -114,7 +119,8 @@ class NavConfig:
             with the latency and its slew limiter).
     """
 
-    robot_radius_m: float = ROBOT_RADIUS_M
+    shape: RobotShape = field(default_factory=RobotShape)
+    frame_period_s: float = FRAME_S
     clearance_m: float = 0.04
     horizon_s: float = 1.5
     check_dt_s: float = 0.1
@@ -129,6 +135,15 @@ class NavConfig:
     deviation_m: float = 0.03
     contact_speed_mps: float = 1.0
     contact_decel_mps2: float = 1.5
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.frame_period_s) and self.frame_period_s > 0.0):
+            raise ValueError(f"frame_period_s: must be > 0, got {self.frame_period_s!r}")
+
+    @property
+    def robot_radius_m(self) -> float:
+        """Radius of every robot, m (``shape.radius_m``)."""
+        return self.shape.radius_m
 
 
 # An obstacle: (x, y, vx, vy, radius) — a disc moving at constant velocity.
@@ -179,14 +194,14 @@ class Navigator:
     """One robot's motion planner (state: commands sent, the current sub-destination).
 
     Args:
-        field: the field (``sim2d.Field``: sizes, defense areas).
+        field: the field (sizes, defense areas).
         team: the robot's team ("blue"/"yellow").
         is_keeper: may enter its own defense area.
         config: planner settings.
         rng: seeds the random sub-destination candidates (default: seed 0).
     """
 
-    def __init__(self, field: object, team: str, is_keeper: bool = False,
+    def __init__(self, field: Field, team: str, is_keeper: bool = False,
                  config: NavConfig | None = None, rng: np.random.Generator | None = None) -> None:
         self.field = field
         self.team = team
@@ -197,7 +212,8 @@ class Navigator:
         pts = rng.uniform(-1.0, 1.0, size=(64, 2)).tolist()
         self._random = [(x, y) for x, y in pts]
         self._random_index = 0
-        self._latency_frames = max(0, round(c.latency_s / FRAME_S))
+        self._frame_s = c.frame_period_s
+        self._latency_frames = max(0, round(c.latency_s / self._frame_s))
         self._history: deque[tuple[float, float]] = deque(maxlen=max(1, self._latency_frames))
         self.subdestination: tuple[float, float] | None = None
         self._frame = 0
@@ -207,12 +223,17 @@ class Navigator:
         self.last_trajectory: BangBang2D | None = None
         self.blocked = False
         f = field
-        self._hl = f.half_length_m  # type: ignore[attr-defined]
-        self._hw = f.half_width_m  # type: ignore[attr-defined]
-        self._has_def = f.has_defense_areas  # type: ignore[attr-defined]
-        self._def_depth = f.defense_area_depth_m  # type: ignore[attr-defined]
-        self._def_half_w = 0.5 * f.defense_area_width_m  # type: ignore[attr-defined]
+        self._hl = f.half_length_m
+        self._hw = f.half_width_m
+        self._has_def = f.has_defense_areas
+        self._def_depth = f.defense_area_depth_m
+        self._def_half_w = 0.5 * f.defense_area_width_m
         self._sign = attack_sign(team)
+
+    @property
+    def shape(self) -> RobotShape:
+        """The robot's body (from the configuration), for the skills that drive it."""
+        return self.config.shape
 
     # ------------------------------------------------------------ state
 
@@ -241,7 +262,8 @@ class Navigator:
         if self._latency_frames == 0:
             # No latency: the observation is now (the one command kept gives v_now only).
             return me.x_m, me.y_m, vx0, vy0
-        return me.x_m + sx * FRAME_S, me.y_m + sy * FRAME_S, vx0, vy0
+        frame_s = self._frame_s
+        return me.x_m + sx * frame_s, me.y_m + sy * frame_s, vx0, vy0
 
     # ------------------------------------------------------------ legality
 
@@ -570,8 +592,10 @@ class Navigator:
             traj = self.plan(x0, y0, vx0, vy0, tx, ty, lim, obstacles, boxes)
             self._follow = (traj, self._tick, tx, ty, (lim, avoid_ball_m, keepout, avoid))
         self.last_trajectory = traj
-        elapsed = (self._tick - self._follow[1]) * FRAME_S  # type: ignore[index]
-        vx, vy = traj.velocity(elapsed + FRAME_S)
+        follow = self._follow
+        assert follow is not None  # just planned, or kept by _followed
+        elapsed = (self._tick - follow[1]) * self._frame_s
+        vx, vy = traj.velocity(elapsed + self._frame_s)
         if self.subdestination is None and dist < 0.03 and math.hypot(vx0, vy0) < 0.2:
             # Last centimetres, slow: proportional, so noise does not make bang-bang chatter.
             k = c.finish_gain_per_s
@@ -638,7 +662,7 @@ class Navigator:
             return None
         if math.hypot(tx - ftx, ty - fty) > c.retarget_m:
             return None
-        px, py = traj.position(age * FRAME_S)
+        px, py = traj.position(age * self._frame_s)
         if math.hypot(px - x0, py - y0) > c.deviation_m:
             return None
         return traj
@@ -648,7 +672,7 @@ class Navigator:
         """World velocity → robot-frame MotionCommand (remembered for step 1)."""
         self._history.append((vx, vy))
         omega = max(-4.0, min(4.0, me.omega_rad_s))
-        theta = me.theta_rad + omega * (self.config.latency_s + 0.5 * FRAME_S)
+        theta = me.theta_rad + omega * (self.config.latency_s + 0.5 * self._frame_s)
         v_right, v_forward = world_to_robot_velocity(vx, vy, theta)
         return MotionCommand(v_right, v_forward, wrap(heading_rad))
 
@@ -658,4 +682,4 @@ class Navigator:
         return self.command(me, 0.0, 0.0, me.theta_rad if heading_rad is None else heading_rad)
 
 
-__all__ = ["FRAME_S", "ROBOT_RADIUS_M", "MotionLimits", "NavConfig", "Navigator", "Obstacle"]
+__all__ = ["FRAME_S", "MotionLimits", "NavConfig", "Navigator", "Obstacle"]

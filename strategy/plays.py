@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from strategy.navigation import ROBOT_RADIUS_M, MotionLimits
+from strategy.navigation import MotionLimits
 from strategy.types import Command, RefereeState
 
 NORMAL_LIMITS = MotionLimits(a_max_mps2=2.5, v_max_mps=2.5)
@@ -36,8 +36,13 @@ STOP_LIMITS = MotionLimits(a_max_mps2=2.0, v_max_mps=1.2)
 STOP_KEEPOUT_M = 0.75
 """Ball to robot centre kept during STOP (rule: 0.5 m; + robot radius + margin)."""
 FREE_KICK_KEEPOUT_M = 0.7
-CENTER_KEEPOUT_M = 0.5 + ROBOT_RADIUS_M + 0.1
-"""Centre spot to robot centre kept at kickoffs (circle radius 0.5 m + radius + margin)."""
+
+
+def center_keepout_m(robot_radius_m: float) -> float:
+    """Centre spot to robot centre kept at kickoffs, m (circle radius 0.5 m + the robot
+    radius ``robot_radius_m`` + 0.1 m margin)."""
+    return 0.5 + robot_radius_m + 0.1
+
 
 _RUNNING = ("attacker", "defender0", "supporter0", "defender1", "supporter1", "supporter2",
             "supporter3", "defender2", "supporter4", "supporter5", "supporter6")
@@ -102,11 +107,11 @@ def select_play(team: str, referee: RefereeState, restart: Command | None) -> Pl
 
 
 __all__ = [
-    "CENTER_KEEPOUT_M",
     "FREE_KICK_KEEPOUT_M",
     "NORMAL_LIMITS",
     "STOP_KEEPOUT_M",
     "STOP_LIMITS",
     "PlaySpec",
+    "center_keepout_m",
     "select_play",
 ]

@@ -40,6 +40,7 @@ slow ball on its dribbler (a received pass) always gets the attacker slot
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -47,10 +48,8 @@ from dataclasses import dataclass
 from scipy.optimize import linear_sum_assignment
 
 from robot_ctrl import wrap
-from strategy.navigation import ROBOT_RADIUS_M, MotionLimits, Navigator
+from strategy.navigation import MotionLimits, Navigator
 from strategy.skills import (
-    BALL_RADIUS_M,
-    HOLD_DISTANCE_M,
     ROLL_DECEL_MPS2,
     Intercept,
     KickTo,
@@ -62,9 +61,11 @@ from strategy.types import (
     BallObservation,
     RobotAction,
     RobotObservation,
+    RobotShape,
     WorldState,
     other_team,
 )
+from vision.field import BALL_RADIUS_M, Field
 
 SHOT_SPEED_MPS = 6.0
 PASS_RANGE_M = (1.0, 5.0)
@@ -79,7 +80,7 @@ class TeamContext:
 
     Attributes:
         team: "blue" or "yellow".
-        field: the field (``sim2d.Field``).
+        field: the field.
         state: the observation.
         friends: own robots seen; opponents: the other team's.
         keeper_id: the goalkeeper's robot id.
@@ -89,10 +90,11 @@ class TeamContext:
         own_half_only: keep to the own half (kickoffs), with ``center_keepout_m``.
         center_keepout_m: radius around the centre spot to stay out of, m (0: none).
         speed_capped: ``limits`` are a speed rule (STOP) that binds the keeper too.
+        shape: the team's robot (radius, dribbler zone).
     """
 
     team: str
-    field: object
+    field: Field
     state: WorldState
     friends: tuple[RobotObservation, ...]
     opponents: tuple[RobotObservation, ...]
@@ -103,6 +105,7 @@ class TeamContext:
     own_half_only: bool = False
     center_keepout_m: float = 0.0
     speed_capped: bool = False
+    shape: RobotShape = dataclasses.field(default_factory=RobotShape)
 
     @property
     def ball(self) -> BallObservation | None:
@@ -119,17 +122,18 @@ class TeamContext:
 
 
 def open_angle(bx: float, by: float, tx: float, ty: float,
-               robots: Sequence[RobotObservation], skip: RobotObservation | None = None,
-               cap_rad: float = 0.5) -> float:
-    """Smallest angular clearance, rad, of the lane b → t past ``robots`` (module
-    docstring); ``cap_rad`` when the lane is clear. Negative: blocked."""
+               robots: Sequence[RobotObservation], robot_radius_m: float,
+               skip: RobotObservation | None = None, cap_rad: float = 0.5) -> float:
+    """Smallest angular clearance, rad, of the lane b → t past ``robots`` of radius
+    ``robot_radius_m`` (module docstring); ``cap_rad`` when the lane is clear.
+    Negative: blocked."""
     dx, dy = tx - bx, ty - by
     dist = math.hypot(dx, dy)
     if dist < 1e-6:
         return cap_rad
     ux, uy = dx / dist, dy / dist
     gap = cap_rad
-    rr = ROBOT_RADIUS_M + BALL_RADIUS_M
+    rr = robot_radius_m + BALL_RADIUS_M
     for r in robots:
         if r is skip:
             continue
@@ -147,10 +151,10 @@ def open_angle(bx: float, by: float, tx: float, ty: float,
     return gap
 
 
-def goal_samples(field: object, team: str, n: int = 7) -> list[tuple[float, float]]:
+def goal_samples(field: Field, team: str, n: int = 7) -> list[tuple[float, float]]:
     """``n`` points across the mouth of the goal ``team`` attacks (inside the posts)."""
     gx, _ = field.opponent_goal_center(team)
-    half = 0.5 * field.goal_width_m - 0.06  # type: ignore[attr-defined]
+    half = 0.5 * field.goal_width_m - 0.06
     return [(gx, -half + 2.0 * half * k / (n - 1)) for k in range(n)]
 
 
@@ -160,7 +164,7 @@ def best_shot(ctx: TeamContext, bx: float, by: float, shooter: RobotObservation 
     robots = ctx.state.robots
     best = ((0.0, 0.0), -math.inf)
     for tx, ty in goal_samples(ctx.field, ctx.team):
-        g = open_angle(bx, by, tx, ty, robots, shooter) - 0.02 * abs(ty)
+        g = open_angle(bx, by, tx, ty, robots, ctx.shape.radius_m, shooter) - 0.02 * abs(ty)
         if g > best[1]:
             best = ((tx, ty), g)
     return best
@@ -169,7 +173,7 @@ def best_shot(ctx: TeamContext, bx: float, by: float, shooter: RobotObservation 
 def goal_visible_angle(ctx: TeamContext, x: float, y: float) -> float:
     """Angle the opponent goal mouth spans from (x, y), rad."""
     gx, _ = ctx.field.opponent_goal_center(ctx.team)
-    half = 0.5 * ctx.field.goal_width_m  # type: ignore[attr-defined]
+    half = 0.5 * ctx.field.goal_width_m
     a1 = math.atan2(half - y, gx - x)
     a2 = math.atan2(-half - y, gx - x)
     return abs(wrap(a1 - a2))
@@ -191,7 +195,7 @@ def best_receiver(ctx: TeamContext, me: RobotObservation, b: BallObservation,
         d = math.hypot(r.x_m - b.x_m, r.y_m - b.y_m)
         if not PASS_RANGE_M[0] <= d <= PASS_RANGE_M[1]:
             continue
-        lane = open_angle(b.x_m, b.y_m, r.x_m, r.y_m, ctx.opponents)
+        lane = open_angle(b.x_m, b.y_m, r.x_m, r.y_m, ctx.opponents, ctx.shape.radius_m)
         score = lane + 0.3 * goal_visible_angle(ctx, r.x_m, r.y_m) + 0.05 * s * (
             r.x_m - b.x_m)
         if score > best_score:
@@ -216,7 +220,7 @@ def incoming_ball_point(ctx: TeamContext, me: RobotObservation,
     along = dx * ux + dy * uy
     if along < 0.15 or abs(dx * uy - dy * ux) > reach_m:
         return None
-    if v * v / (2.0 * ROLL_DECEL_MPS2) < along - HOLD_DISTANCE_M:
+    if v * v / (2.0 * ROLL_DECEL_MPS2) < along - ctx.shape.hold_distance_m:
         return None
     return b.x_m + ux * along, b.y_m + uy * along
 
@@ -229,7 +233,8 @@ def ball_holder(ctx: TeamContext, robots: Sequence[RobotObservation]
     if b is None or math.hypot(b.vx_mps, b.vy_mps) >= 1.0:
         return None
     for r in robots:
-        if abs(r.x_m - b.x_m) < 0.2 and abs(r.y_m - b.y_m) < 0.2 and ball_at_front(r, b):
+        if (abs(r.x_m - b.x_m) < 0.2 and abs(r.y_m - b.y_m) < 0.2
+                and ball_at_front(r, b, ctx.shape)):
             return r
     return None
 
@@ -381,7 +386,7 @@ class Goalkeeper(Role):
         if v < 0.15 or b.vx_mps * s >= -0.1:
             return None
         y_goal = b.y_m + b.vy_mps * (gx - b.x_m) / b.vx_mps
-        half = 0.5 * ctx.field.goal_width_m  # type: ignore[attr-defined]
+        half = 0.5 * ctx.field.goal_width_m
         if abs(y_goal) > half + 0.15:
             return None
         x_line = gx + s * self.line_offset_m
@@ -409,7 +414,7 @@ class Goalkeeper(Role):
         y = gy + self.arc_radius_m * dy / d
         if s * (x - gx) < self.line_offset_m:
             x = gx + s * self.line_offset_m
-        lim = 0.5 * ctx.field.goal_width_m - 0.05  # type: ignore[attr-defined]
+        lim = 0.5 * ctx.field.goal_width_m - 0.05
         return x, max(-lim, min(lim, y))
 
     def step(self, ctx: TeamContext, me: RobotObservation) -> RobotAction:
@@ -451,7 +456,7 @@ class Goalkeeper(Role):
                                      avoid_ball_m=0.17)
                 return RobotAction(cmd)
             if ctx.may_touch_ball:
-                if ball_at_front(me, b):
+                if ball_at_front(me, b, ctx.shape):
                     # Caught (e.g. by the dribbler after a block): kick it out straight away,
                     # along the heading (the keeper faces away from its goal).
                     hx, hy = math.cos(me.theta_rad), math.sin(me.theta_rad)
@@ -464,8 +469,9 @@ class Goalkeeper(Role):
                 if 0.0 < ahead < 0.35 and side < 0.05:
                     # Just in front (a block's rebound): take it onto the dribbler as it is.
                     self._clear = None
-                    cmd = self.nav.drive(ctx.state, me, b.x_m - hx * HOLD_DISTANCE_M,
-                                         b.y_m - hy * HOLD_DISTANCE_M, me.theta_rad,
+                    hold = ctx.shape.hold_distance_m
+                    cmd = self.nav.drive(ctx.state, me, b.x_m - hx * hold,
+                                         b.y_m - hy * hold, me.theta_rad,
                                          MotionLimits(1.5, 0.8), avoid=False)
                     return RobotAction(cmd, dribble=True)
                 if self._clear is None or self._clear.done:
@@ -527,7 +533,7 @@ class Attacker(Role):
             x, y = _beside_clearance(ctx, b, 0.8, 0.5)
             return self._goto(ctx, me, x, y, _face_ball(ctx, x, y), avoid_ball_m=0.2)
         speed = math.hypot(b.vx_mps, b.vy_mps)
-        if speed > 1.0 and not ball_at_front(me, b) and (self._kick is None
+        if speed > 1.0 and not ball_at_front(me, b, ctx.shape) and (self._kick is None
                                                           or not self._kick.armed):
             # A rolling ball: catch it first.
             if self._intercept is None:
@@ -568,8 +574,8 @@ class Supporter(Role):
 
     def _candidates(self, ctx: TeamContext) -> list[tuple[float, float]]:
         f = ctx.field
-        hl = f.half_length_m  # type: ignore[attr-defined]
-        hw = f.half_width_m  # type: ignore[attr-defined]
+        hl = f.half_length_m
+        hw = f.half_width_m
         s = ctx.sign
         side = 1.0 if self.index % 2 == 0 else -1.0
         pts = []
@@ -598,7 +604,7 @@ class Supporter(Role):
             d = math.hypot(x - bx, y - by)
             if ctx.own_half_only and d < PASS_RANGE_M[0]:
                 continue  # at a kickoff: only where the kicker's pass can go
-            lane = open_angle(bx, by, x, y, ctx.opponents, cap_rad=0.3)
+            lane = open_angle(bx, by, x, y, ctx.opponents, ctx.shape.radius_m, cap_rad=0.3)
             score = (lane + 0.5 * goal_visible_angle(ctx, x, y)
                      - 0.3 * max(0.0, 1.2 - d) - 0.1 * max(0.0, d - 4.0))
             for o in ctx.opponents:
@@ -651,8 +657,9 @@ class Defender(Role):
         dx, dy = bx - gx, by - gy
         d = math.hypot(dx, dy) or 1.0
         ux, uy = dx / d, dy / d
-        depth = f.defense_area_depth_m + ROBOT_RADIUS_M + self.margin_m  # type: ignore[attr-defined]
-        half = 0.5 * f.defense_area_width_m + ROBOT_RADIUS_M + self.margin_m  # type: ignore[attr-defined]
+        radius = ctx.shape.radius_m
+        depth = f.defense_area_depth_m + radius + self.margin_m
+        half = 0.5 * f.defense_area_width_m + radius + self.margin_m
         # Leave the grown rectangle: smallest t with |t·ux| = depth or |t·uy| = half.
         tx = depth / abs(ux) if abs(ux) > 1e-6 else math.inf
         ty = half / abs(uy) if abs(uy) > 1e-6 else math.inf
@@ -714,7 +721,7 @@ class Kicker(Role):
                 openness < math.radians(2.0) or dist_goal > 4.0) else None
             if mate is not None:
                 d = math.hypot(mate.x_m - b.x_m, mate.y_m - b.y_m)
-                speed = kick_speed_for(max(d - HOLD_DISTANCE_M, 0.1), 1.8)
+                speed = kick_speed_for(max(d - ctx.shape.hold_distance_m, 0.1), 1.8)
                 self._kick = KickTo(self.nav, mate.x_m, mate.y_m, speed, ctx.limits)
             else:
                 self._kick = KickTo(self.nav, target[0], target[1], SHOT_SPEED_MPS, ctx.limits)

@@ -18,9 +18,12 @@ sliding, decelerating by ``μ_s·g`` (μ_s = 0.35: 3.43 m/s²) until it rolls at
 
     p(t) = p₀ + û·(v·t − ½·d_r·t²)   for t ≤ v/d_r
 
-Robot–ball geometry (``sim2d.actuators``): the ball touches the flat front
-when its centre is ``0.055 + 0.0215 = 0.0765 m`` ahead of the robot centre;
-kicker and dribbler reach 2 cm further, ±3.5 cm sideways.
+Robot–ball geometry (the team's :class:`~strategy.types.RobotShape`, reached
+through the navigator; the defaults are this project's robot): the ball
+touches the flat front when its centre is
+``front_flat_m + ball radius = 0.055 + 0.0215 = 0.0765 m`` ahead of the robot
+centre (``RobotShape.hold_distance_m``); kicker and dribbler reach
+``dribbler_reach_m`` = 2 cm further, ±``dribbler_half_width_m`` = 3.5 cm sideways.
 """
 
 from __future__ import annotations
@@ -28,18 +31,16 @@ from __future__ import annotations
 import math
 
 from robot_ctrl import wrap
-from sim2d import BallParams, ChassisParams
-from sim2d.actuators import DRIBBLER_HALF_WIDTH_M, DRIBBLER_REACH_M
 from strategy.navigation import MotionLimits, Navigator
 from strategy.trajectory import quick_travel_time
-from strategy.types import BallObservation, RobotAction, RobotObservation, WorldState
+from strategy.types import (
+    BallObservation,
+    RobotAction,
+    RobotObservation,
+    RobotShape,
+    WorldState,
+)
 
-BALL_RADIUS_M = BallParams().radius_m
-"""SSL ball radius (43 mm ball), m: the simulator's ball."""
-FRONT_FLAT_M = ChassisParams().front_flat_m
-"""Robot centre to the flat front (dribbler face), m: the simulator's chassis."""
-HOLD_DISTANCE_M = FRONT_FLAT_M + BALL_RADIUS_M
-"""Robot centre to ball centre when the ball touches the flat front, m."""
 ROLL_DECEL_MPS2 = 0.35
 SLIDE_DECEL_MPS2 = 0.35 * 9.81
 MAX_KICK_MPS = 6.5
@@ -51,19 +52,20 @@ _CLOSE_LIMITS = MotionLimits(a_max_mps2=2.0, v_max_mps=0.8)
 # ------------------------------------------------------------------ ball model
 
 
-def ball_at_front(me: RobotObservation, ball: BallObservation | None,
+def ball_at_front(me: RobotObservation, ball: BallObservation | None, shape: RobotShape,
                   slack_m: float = 0.01) -> bool:
-    """True when the ball is in the robot's kicker/dribbler zone (plus ``slack_m``
-    for vision noise and latency)."""
+    """True when the ball is in the kicker/dribbler zone of a robot of ``shape`` (plus
+    ``slack_m`` for vision noise and latency)."""
     if ball is None:
         return False
     c, s = math.cos(me.theta_rad), math.sin(me.theta_rad)
     dx, dy = ball.x_m - me.x_m, ball.y_m - me.y_m
     fwd = c * dx + s * dy
     left = -s * dx + c * dy
-    return (HOLD_DISTANCE_M - 0.015 - slack_m <= fwd
-            <= HOLD_DISTANCE_M + DRIBBLER_REACH_M + slack_m
-            and abs(left) <= DRIBBLER_HALF_WIDTH_M + slack_m)
+    hold = shape.hold_distance_m
+    return (hold - 0.015 - slack_m <= fwd
+            <= hold + shape.dribbler_reach_m + slack_m
+            and abs(left) <= shape.dribbler_half_width_m + slack_m)
 
 
 def rolling_ball_position(ball: BallObservation, t_s: float,
@@ -197,8 +199,9 @@ def _approach_still_ball(nav: Navigator, state: WorldState, me: RobotObservation
     lateral = abs(-dx * uy + dy * ux)
     aligned = abs(wrap(heading - me.theta_rad)) < 0.2
     if behind < -0.04 and lateral < 0.03 + 0.15 * (-behind) and aligned:
-        tx = ball.x_m - ux * (HOLD_DISTANCE_M - 0.01)
-        ty = ball.y_m - uy * (HOLD_DISTANCE_M - 0.01)
+        hold = nav.shape.hold_distance_m
+        tx = ball.x_m - ux * (hold - 0.01)
+        ty = ball.y_m - uy * (hold - 0.01)
         cmd = nav.drive(state, me, tx, ty, heading, _CLOSE_LIMITS)
     else:
         tx, ty = ball.x_m - ux * 0.22, ball.y_m - uy * 0.22
@@ -231,7 +234,8 @@ class Intercept(Skill):
         ball = state.ball
         if ball is None:
             return RobotAction(self.nav.stop(me))
-        self._held = self._held + 1 if ball_at_front(me, ball) else 0
+        shape = self.nav.shape
+        self._held = self._held + 1 if ball_at_front(me, ball, shape) else 0
         self._done = self._held >= 3
         speed = math.hypot(ball.vx_mps, ball.vy_mps)
         if speed < 0.3 or self._held:
@@ -243,24 +247,25 @@ class Intercept(Skill):
         ux, uy = ball.vx_mps / speed, ball.vy_mps / speed
         x0, y0, vx0, vy0 = self.nav.now_state(me)
         lim = self.limits
+        hold = shape.hold_distance_m
         t_stop = speed / ROLL_DECEL_MPS2
         reach = speed * t_stop - 0.5 * ROLL_DECEL_MPS2 * t_stop * t_stop
         target = None
         # Already near the line ahead of the ball: the nearest point of the line, if the
         # robot gets there before the ball (least motion, most time to settle).
-        along = (x0 - ball.x_m) * ux + (y0 - ball.y_m) * uy - HOLD_DISTANCE_M
+        along = (x0 - ball.x_m) * ux + (y0 - ball.y_m) * uy - hold
         if 0.0 < along < reach:
             t_ball = (speed - math.sqrt(max(0.0, speed * speed
                                             - 2.0 * ROLL_DECEL_MPS2 * along))) / ROLL_DECEL_MPS2
-            rx = ball.x_m + ux * (along + HOLD_DISTANCE_M)
-            ry = ball.y_m + uy * (along + HOLD_DISTANCE_M)
+            rx = ball.x_m + ux * (along + hold)
+            ry = ball.y_m + uy * (along + hold)
             need = quick_travel_time(x0, y0, vx0, vy0, rx, ry, lim.a_max_mps2, lim.v_max_mps)
             if need + min(self.margin_s, 0.5 * need) <= t_ball:
                 target = (rx, ry)
         def slack(t: float) -> tuple[float, float, float]:
             """(time to spare, robot target x, y) for meeting the ball at time t."""
             bx, by = rolling_ball_position(ball, t)
-            rx, ry = bx + ux * HOLD_DISTANCE_M, by + uy * HOLD_DISTANCE_M
+            rx, ry = bx + ux * hold, by + uy * hold
             need = quick_travel_time(x0, y0, vx0, vy0, rx, ry, lim.a_max_mps2, lim.v_max_mps)
             return t - need - self.margin_s, rx, ry
 
@@ -285,7 +290,7 @@ class Intercept(Skill):
                 t += 0.1 if t < 1.0 else 0.25
         if target is None:
             bx, by = rolling_ball_position(ball, t_stop)
-            target = (bx + ux * HOLD_DISTANCE_M, by + uy * HOLD_DISTANCE_M)
+            target = (bx + ux * hold, by + uy * hold)
         self.target = target
         heading = math.atan2(-uy, -ux)
         cmd = self.nav.drive(state, me, target[0], target[1], heading, lim)
@@ -312,15 +317,16 @@ class Dribble(Skill):
         if ball is None:
             return RobotAction(self.nav.stop(me), dribble=True)
         self._done = math.hypot(ball.x_m - self.x_m, ball.y_m - self.y_m) < self.tolerance_m
-        if not ball_at_front(me, ball, slack_m=0.02):
+        if not ball_at_front(me, ball, self.nav.shape, slack_m=0.02):
             self._heading = None
             heading = math.atan2(self.y_m - ball.y_m, self.x_m - ball.x_m)
             return _approach_still_ball(self.nav, state, me, ball, heading)
         if self._heading is None:
             self._heading = math.atan2(self.y_m - ball.y_m, self.x_m - ball.x_m)
         h = self._heading
-        tx = self.x_m - math.cos(h) * HOLD_DISTANCE_M
-        ty = self.y_m - math.sin(h) * HOLD_DISTANCE_M
+        hold = self.nav.shape.hold_distance_m
+        tx = self.x_m - math.cos(h) * hold
+        ty = self.y_m - math.sin(h) * hold
         if self._done:
             return RobotAction(self.nav.stop(me, h), dribble=True)
         cmd = self.nav.drive(state, me, tx, ty, h, _DRIBBLE_LIMITS, avoid=True)
@@ -420,7 +426,8 @@ class Pass(Skill):
                 tx = mate.x_m + mate.vx_mps * min(t, 1.0)
                 ty = mate.y_m + mate.vy_mps * min(t, 1.0)
         d = math.hypot(tx - ball.x_m, ty - ball.y_m)
-        speed = kick_speed_for(max(d - HOLD_DISTANCE_M, 0.1), self.arrive_speed_mps)
+        speed = kick_speed_for(max(d - self.nav.shape.hold_distance_m, 0.1),
+                               self.arrive_speed_mps)
         if self._kick is None:
             self._kick = KickTo(self.nav, tx, ty, speed)
         elif not self._kick.armed:
@@ -453,7 +460,7 @@ class Receive(Skill):
             return RobotAction(self.nav.stop(me), dribble=True)
         sx, sy = self._spot
         speed = math.hypot(ball.vx_mps, ball.vy_mps)
-        at_front = ball_at_front(me, ball)
+        at_front = ball_at_front(me, ball, self.nav.shape)
         self._held = self._held + 1 if at_front and speed < 1.0 else 0
         self._done = self._held >= 3
         if at_front:
@@ -471,8 +478,9 @@ class Receive(Skill):
 
 
 __all__ = [
-    "BALL_RADIUS_M",
-    "HOLD_DISTANCE_M",
+    "MAX_KICK_MPS",
+    "ROLL_DECEL_MPS2",
+    "SLIDE_DECEL_MPS2",
     "Dribble",
     "GoTo",
     "Intercept",

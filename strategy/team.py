@@ -21,7 +21,7 @@ import numpy as np
 
 from robot_ctrl import MotionCommand
 from strategy.navigation import NavConfig, Navigator
-from strategy.plays import CENTER_KEEPOUT_M, PlaySpec, select_play
+from strategy.plays import PlaySpec, center_keepout_m, select_play
 from strategy.roles import (
     Attacker,
     Defender,
@@ -34,6 +34,7 @@ from strategy.roles import (
     ball_holder,
 )
 from strategy.types import Command, RefereeState, RobotAction, WorldState, other_team
+from vision.field import Field
 
 _HOLDER_BONUS_M = 100.0
 """Cost, m, taken off the attacker slot for the robot that holds the ball (it always gets it)."""
@@ -58,20 +59,23 @@ class Team:
 
     Args:
         team: "blue" or "yellow".
-        field: the field (``sim2d.Field``).
+        field: the field.
         robot_ids: the team's robot ids.
         rng: seeds the navigators' random sub-destinations (default seed 0).
-        nav_config: motion-planner settings (latency, clearances).
+        nav_config: motion-planner settings (the robot's shape, frame period,
+            latency, clearances); the roles use its ``shape`` too.
         hysteresis_m: extra distance a role change must save.
     """
 
-    def __init__(self, team: str, field: object, robot_ids: Sequence[int],
+    def __init__(self, team: str, field: Field, robot_ids: Sequence[int],
                  rng: np.random.Generator | None = None, nav_config: NavConfig | None = None,
                  hysteresis_m: float = 0.6) -> None:
         other_team(team)  # validates
         self.team = team
         self.field = field
         self.robot_ids = tuple(int(i) for i in robot_ids)
+        self.nav_config = nav_config = nav_config if nav_config is not None else NavConfig()
+        self._center_keepout_m = center_keepout_m(nav_config.shape.radius_m)
         rng = rng if rng is not None else np.random.default_rng(0)
         seeds = rng.integers(0, 2**63 - 1, size=max(1, len(self.robot_ids))).tolist()
         self.navigators = {rid: Navigator(field, team, config=nav_config,
@@ -120,8 +124,8 @@ class Team:
                    if ball is not None and play.keepout_m > 0.0 else None)
         ctx = TeamContext(self.team, self.field, state, friends, opponents, self.keeper_id,
                           play.limits, keepout, play.may_touch_ball, play.own_half_only,
-                          CENTER_KEEPOUT_M if play.own_half_only else 0.0,
-                          speed_capped=play.speed_capped)
+                          self._center_keepout_m if play.own_half_only else 0.0,
+                          speed_capped=play.speed_capped, shape=self.nav_config.shape)
         if self._keeper is not None and self.keeper_id in seen:
             me = seen[self.keeper_id]
             actions[self.keeper_id] = self._keeper.step(ctx, me)

@@ -1,10 +1,14 @@
-"""Typed boundaries of the team AI: what it sees, what the referee says, what it sends.
+"""Typed boundaries of the team AI: what it sees, what the referee says, what it sends,
+and the body of the robot it plays with.
 
-Everything here is a frozen dataclass or an enum (DESIGN.md §3): the world
+Everything here is a frozen dataclass or an enum (DESIGN.md §3): a world
 model produces a :class:`WorldState` at the camera rate (60 Hz), the referee
 turns it into a :class:`RefereeState`, each team's :class:`TeamAI` answers
-with one :class:`RobotAction` per robot, and the match runner hands those to
-the robots (``MotionCommand`` to their onboard ``HeadingController``).
+with one :class:`RobotAction` per robot, and whoever runs the team (a match
+runner, a real field's radio link) hands those to the robots
+(``MotionCommand`` to their onboard ``HeadingController``). The team is told
+what its robots look like (:class:`RobotShape`), as a team configures its own
+robot; the league's facts (field, ball radius) come from :mod:`vision.field`.
 
 Sides: blue defends the goal at −x, yellow the goal at +x, for the whole
 match (no change of ends at half time; the field is symmetric).
@@ -24,6 +28,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from robot_ctrl import MotionCommand
+from vision.field import BALL_RADIUS_M, MAX_ROBOT_RADIUS_M
 from vision.field import TEAMS as TEAMS
 from vision.field import attack_sign as attack_sign
 from vision.field import other_team as other_team
@@ -38,6 +43,42 @@ def world_to_robot_velocity(vx_world_mps: float, vy_world_mps: float,
     """
     c, s = math.cos(theta_rad), math.sin(theta_rad)
     return (vx_world_mps * s - vy_world_mps * c, vx_world_mps * c + vy_world_mps * s)
+
+
+@dataclass(frozen=True, slots=True)
+class RobotShape:
+    """The body of the team's own robots, as the team AI plans with it (robot frame, m).
+
+    The defaults describe the robot this project builds (the one ``sim2d``
+    simulates); a harness fills it from its robot's parameters.
+
+    Attributes:
+        radius_m: chassis radius (SSL rules: ≤ 0.09 m); every robot, opponents
+            included, is planned around as a disc of this radius.
+        front_flat_m: robot centre to the flat front (dribbler face).
+        dribbler_reach_m: how far beyond touching the flat front the kicker and
+            dribbler still reach the ball.
+        dribbler_half_width_m: half the width of the kicker/dribbler zone, sideways.
+    """
+
+    radius_m: float = MAX_ROBOT_RADIUS_M
+    front_flat_m: float = 0.055
+    dribbler_reach_m: float = 0.02
+    dribbler_half_width_m: float = 0.035
+
+    def __post_init__(self) -> None:
+        for name in ("radius_m", "front_flat_m", "dribbler_reach_m", "dribbler_half_width_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
+        if self.front_flat_m >= self.radius_m:
+            raise ValueError("front_flat_m: must be smaller than radius_m")
+
+    @property
+    def hold_distance_m(self) -> float:
+        """Robot centre to ball centre when the ball touches the flat front, m
+        (``front_flat_m`` + the league's ball radius)."""
+        return self.front_flat_m + BALL_RADIUS_M
 
 
 @dataclass(frozen=True, slots=True)
@@ -205,12 +246,4 @@ class TeamAI(Protocol):
 
     def step(self, state: WorldState, referee: RefereeState) -> dict[int, RobotAction]:
         """Actions for the team's robots (robots left out keep their last action)."""
-        ...
-
-
-class WorldModel(Protocol):
-    """Turns the simulated world (truth, or rendered frames through vision) into observations."""
-
-    def observe(self, world: object) -> WorldState:
-        """The observation for the current frame of ``world`` (a ``sim2d.World``)."""
         ...

@@ -11,13 +11,12 @@ world's clock drives the match; every camera frame (14 ticks, 60 Hz):
    frames through vision);
 2. the referee updates on that observation;
 3. new simulator events (kicks, ball contacts) and referee events feed the
-   statistics (:mod:`strategy.stats`, measured on the simulator's truth);
-4. the frame is logged / drawn (:mod:`strategy.replay`);
+   statistics (:mod:`experiments.match_stats`, measured on the simulator's truth);
+4. the frame is logged / drawn (:mod:`experiments.replay`);
 5. ball placement: while the referee says STOP with a ``ball_placement_xy``
-   and the ball is not there, the runner puts it there (``World.place_ball``,
-   at rest). If a robot stands on the spot it waits up to
-   :data:`PLACEMENT_WAIT_S`, then places the ball at the nearest free point
-   on rings of :data:`PLACEMENT_NUDGE_STEP_M` around the spot (documented
+   and the ball is not there, the runner puts it there
+   (:class:`experiments.placement.BallPlacer`: at rest; if a robot stands on
+   the spot it waits, then nudges the ball next to it — a documented
    deviation; the referee's placement tolerance decides whether that is
    accepted);
 6. HALT: every robot is commanded to stand (zero velocity, holding the
@@ -31,43 +30,43 @@ The match ends at the referee's POST_GAME. Everything is seeded from
 their own ``SeedSequence`` children); the wall clock is read only to report
 ``wall_time_s``, so one config always gives the same match.
 
-:func:`run_tournament` plays seeds ``seed, seed+1, ...`` in worker processes
-and reports in seed order, so the result does not depend on ``jobs``.
-
-Note on the layout of DESIGN.md §8: this module wires sim2d to the strategy
-(as ``experiments/`` does); the rest of ``strategy`` does not import the
-simulator.
+The team AIs are configured with the simulated robot and the simulator's
+strategy period (:func:`experiments.worlds.team_nav_config`), as a team
+configures its own robot. Start poses: :mod:`experiments.formation`; series of
+matches: :mod:`experiments.tournament`.
 """
 
 from __future__ import annotations
 
 import math
-import statistics
 import sys
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from robot_ctrl import MotionCommand, wrap
+from experiments.formation import kickoff_formation
+from experiments.match_stats import REACH_M, MatchStats, TeamStats
+from experiments.placement import BallPlacer
+from experiments.replay import BallRecord, FrameLog, FrameRecord, MatchVideo, RobotRecord
+from experiments.worlds import CameraWorldModel, FastWorldModel, WorldModel, team_nav_config
+from robot_ctrl import MotionCommand
 from robot_ctrl.estimators import MODES
-from sim2d import Field, World
+from sim2d import World
 from sim2d.clock import BASE_RATE_HZ, CAMERA_PERIOD_TICKS
-from strategy.replay import BallRecord, FrameLog, FrameRecord, MatchVideo, RobotRecord
-from strategy.stats import REACH_M, MatchStats, TeamStats
+from strategy.referee import Referee, RefereeConfig
+from strategy.team import Team
 from strategy.types import (
-    TEAMS,
     Command,
     GameEvent,
     RefereeState,
     RobotAction,
     Stage,
     WorldState,
-    attack_sign,
 )
+from vision.field import TEAMS, Field
 
 DIVISIONS: dict[str, Callable[[], Field]] = {"B": Field.division_b, "A": Field.division_a}
 """Division letter → field preset."""
@@ -76,13 +75,6 @@ VISIONS = ("fast", "camera")
 CAMERA_DIVISIONS = ("B",)
 """Divisions the simulated overhead camera covers (one camera, ``division_b_camera``)."""
 
-PLACEMENT_TOLERANCE_M = 0.02
-"""The ball counts as placed within this distance of the spot (and below 0.05 m/s)."""
-PLACEMENT_WAIT_S = 0.5
-"""How long to wait for a robot to leave the placement spot before nudging, s."""
-PLACEMENT_NUDGE_STEP_M = 0.05
-"""Ring spacing of the nudged placement candidates, m (8 directions per ring, up to 0.5 m)."""
-STANDING_SPEED_MPS = 0.05
 RUNNING_COMMANDS = frozenset({Command.NORMAL_START, Command.FORCE_START,
                               Command.DIRECT_FREE_BLUE, Command.DIRECT_FREE_YELLOW})
 """Commands under which the ball can be played (touches count for possession)."""
@@ -182,14 +174,16 @@ class MatchConfig:
 # ------------------------------------------------------------------------ result
 
 
-def _num(value: float, digits: int) -> float | None:
+def json_float(value: float, digits: int) -> float | None:
+    """``value`` rounded to ``digits`` for a JSON document; None (null) when not finite."""
     return round(value, digits) if math.isfinite(value) else None
 
 
 def event_to_json(event: GameEvent) -> dict[str, object]:
     """A :class:`GameEvent` as a JSON object (NaN positions → null)."""
     return {"t_s": round(event.t_s, 6), "kind": event.kind, "team": event.team,
-            "robot_id": event.robot_id, "x_m": _num(event.x_m, 4), "y_m": _num(event.y_m, 4),
+            "robot_id": event.robot_id, "x_m": json_float(event.x_m, 4),
+            "y_m": json_float(event.y_m, 4),
             "detail": event.detail}
 
 
@@ -245,34 +239,6 @@ class MatchResult:
 # ------------------------------------------------------------------------ set-up
 
 
-def kickoff_formation(field_: Field, team: str, n: int) -> list[tuple[float, float, float]]:
-    """Start poses (x_m, y_m, theta_rad) of ``n`` robots of ``team`` in their own half.
-
-    Robot 0 stands on its goal line's centre 0.2 m into the field (keeper);
-    the others stand in up to three per column on columns between 15 % and
-    75 % of the half length from the halfway line (outside the centre
-    circle), spread over ±35 % of the field width; all face the opponent goal.
-    """
-    sign = -attack_sign(team)  # the side of the own half
-    theta = wrap(0.0 if sign < 0 else math.pi)
-    poses = [(sign * (field_.half_length_m - 0.2), 0.0, theta)]
-    players = n - 1
-    if players <= 0:
-        return poses[:n]
-    columns = math.ceil(players / 3)
-    per_column = [players // columns + (1 if c < players % columns else 0)
-                  for c in range(columns)]
-    hl, hw = field_.half_length_m, field_.half_width_m
-    for c, count in enumerate(per_column):
-        f = 0.15 if columns == 1 else 0.15 + 0.6 * c / (columns - 1)
-        x = sign * max(f * hl, field_.center_circle_radius_m + 0.15)
-        for j in range(count):
-            y = 0.0 if count == 1 else -0.35 * field_.width_m + 0.7 * field_.width_m * j / (
-                count - 1)
-            poses.append((x, min(max(y, -hw + 0.2), hw - 0.2), theta))
-    return poses
-
-
 def _parse_body(name: str) -> tuple[str, int] | None:
     """"blue/3" → ("blue", 3); anything else (ball, wall) → None."""
     team, sep, rid = name.partition("/")
@@ -281,18 +247,13 @@ def _parse_body(name: str) -> tuple[str, int] | None:
     return team, int(rid)
 
 
-def _make_parts(cfg: MatchConfig, field_: Field, ids: list[int]) -> tuple[object, object,
-                                                                          dict[str, object]]:
+def _make_parts(cfg: MatchConfig, field_: Field, ids: list[int]
+                ) -> tuple[WorldModel, Referee, dict[str, Team]]:
     """World model, referee and the two team AIs, seeded from ``cfg.seed``."""
-    from strategy.navigation import NavConfig
-    from strategy.referee import Referee, RefereeConfig
-    from strategy.team import Team
-    from strategy.worldmodel import CameraWorldModel, FastWorldModel
-
     ss = np.random.SeedSequence([cfg.seed, _SEED_TAG])
     ss_vision, ss_blue, ss_yellow, ss_render = ss.spawn(4)
     if cfg.vision == "fast":
-        world_model: object = FastWorldModel(field_, np.random.default_rng(ss_vision))
+        world_model: WorldModel = FastWorldModel(field_, np.random.default_rng(ss_vision))
     else:
         world_model = CameraWorldModel.for_field(
             field_, np.random.default_rng(ss_vision),
@@ -300,7 +261,7 @@ def _make_parts(cfg: MatchConfig, field_: Field, ids: list[int]) -> tuple[object
     referee_config = RefereeConfig.division_a() if cfg.division == "A" else RefereeConfig()
     referee = Referee(field_, half_duration_s=cfg.half_duration_s, config=referee_config)
     # The navigators advance what they see by the world model's own delivery delay.
-    nav = NavConfig(latency_s=world_model.latency_s)  # type: ignore[attr-defined]
+    nav = team_nav_config(world_model.latency_s)
     teams = {"blue": Team("blue", field_, ids, rng=np.random.default_rng(ss_blue),
                           nav_config=nav),
              "yellow": Team("yellow", field_, ids, rng=np.random.default_rng(ss_yellow),
@@ -353,7 +314,7 @@ class _Match:
         self.end_tick = 0
         self.last_referee: RefereeState | None = None
         self.last_counter = -1
-        self.placement_wait_frames = 0
+        self.placer = BallPlacer()
         self.rejected_actions = 0
         title = f"blue: {cfg.blue_mode}   yellow: {cfg.yellow_mode}   seed {cfg.seed}"
         self.log = FrameLog(cfg.log) if cfg.log is not None else None
@@ -380,8 +341,8 @@ class _Match:
     # ----------------------------------------------------------------- a frame
 
     def _frame(self, world: World) -> None:
-        state: WorldState = self.world_model.observe(world)  # type: ignore[attr-defined]
-        ref: RefereeState = self.referee.update(state)  # type: ignore[attr-defined]
+        state = self.world_model.observe(world)
+        ref = self.referee.update(state)
         running = ref.command in RUNNING_COMMANDS and ref.stage in HALVES
         if ref.command_counter != self.last_counter:
             self.last_counter = ref.command_counter
@@ -390,7 +351,7 @@ class _Match:
             if ref.command == Command.HALT:
                 self._stand_all()
         self._scan_events(world, running)
-        for event in self.referee.drain_events():  # type: ignore[attr-defined]
+        for event in self.referee.drain_events():
             self.stats.referee_event(event)
         if running:
             self._proximity_touch(world, state)
@@ -410,10 +371,10 @@ class _Match:
         if ref.command == Command.STOP and ref.ball_placement_xy is not None:
             self._place_ball(world, ref.ball_placement_xy)
         else:
-            self.placement_wait_frames = 0
+            self.placer.reset()
         if ref.command != Command.HALT:
             for team in TEAMS:
-                actions = self.teams[team].step(state, ref)  # type: ignore[attr-defined]
+                actions = self.teams[team].step(state, ref)
                 self._apply(world, team, actions)
         self.watching = [key for key in self.keys if self.armed[key].speed_mps > 0.0]
 
@@ -499,31 +460,10 @@ class _Match:
     # ------------------------------------------------------------ ball placement
 
     def _place_ball(self, world: World, spot: tuple[float, float]) -> None:
-        """Put the ball on the referee's spot (wait for a robot to leave it, then nudge)."""
-        ball = world.ball_truth()
-        if ball is None:
-            return
-        px, py = spot
-        if (math.hypot(ball.x_m - px, ball.y_m - py) <= PLACEMENT_TOLERANCE_M
-                and math.hypot(ball.vx_mps, ball.vy_mps) <= STANDING_SPEED_MPS):
-            self.placement_wait_frames = 0
-            return
-        candidates = [(px, py)]
-        wait_frames = round(PLACEMENT_WAIT_S * BASE_RATE_HZ / CAMERA_PERIOD_TICKS)
-        if self.placement_wait_frames >= wait_frames:
-            for ring in range(1, round(0.5 / PLACEMENT_NUDGE_STEP_M) + 1):
-                r = ring * PLACEMENT_NUDGE_STEP_M
-                candidates += [(px + r * math.cos(a), py + r * math.sin(a))
-                               for a in np.linspace(0.0, 2.0 * math.pi, 8, endpoint=False)]
-        for x, y in candidates:
-            try:
-                world.place_ball(float(x), float(y))
-            except ValueError:
-                continue
-            self.placement_wait_frames = 0
+        """Put the ball on the referee's spot (:class:`BallPlacer`); a placed ball is a
+        restart: nobody possesses it until the next touch."""
+        if self.placer.place(world, spot):
             self.stats.reset_touch()
-            return
-        self.placement_wait_frames += 1
 
     # ------------------------------------------------------------------ actions
 
@@ -613,171 +553,6 @@ def run_match(cfg: MatchConfig, progress: bool = False) -> MatchResult:
     return _Match(cfg).run(progress)
 
 
-# -------------------------------------------------------------------- tournament
-
-
-@dataclass(frozen=True)
-class TournamentConfig:
-    """A series of matches between two estimator modes.
-
-    Attributes:
-        matches: number of matches (≥ 1); match k uses seed ``seed + k``.
-        blue_mode, yellow_mode: estimator of each side (no change of sides).
-        duration_s: length of each match, s.
-        seed: seed of the first match.
-        jobs: worker processes (≥ 1); results do not depend on it.
-        division, vision: as in :class:`MatchConfig`.
-    """
-
-    matches: int = 4
-    blue_mode: str = "fusion"
-    yellow_mode: str = "fusion"
-    duration_s: float = 600.0
-    seed: int = 1
-    jobs: int = 1
-    division: str = "B"
-    vision: str = "fast"
-
-    def __post_init__(self) -> None:
-        if isinstance(self.matches, bool) or not isinstance(self.matches, int) \
-                or self.matches < 1:
-            raise ValueError(f"matches: must be an integer >= 1, got {self.matches!r}")
-        if isinstance(self.jobs, bool) or not isinstance(self.jobs, int) or self.jobs < 1:
-            raise ValueError(f"jobs: must be an integer >= 1, got {self.jobs!r}")
-        self.match_config(0)  # validates the rest
-
-    def match_config(self, k: int) -> MatchConfig:
-        """The configuration of match ``k`` (seed ``seed + k``)."""
-        return MatchConfig(division=self.division, duration_s=self.duration_s,
-                           blue_mode=self.blue_mode, yellow_mode=self.yellow_mode,
-                           seed=self.seed + k, vision=self.vision)
-
-
-@dataclass(frozen=True)
-class SideSummary:
-    """One side's record over a tournament.
-
-    Attributes:
-        team, mode: the side and its estimator.
-        wins, draws, losses: match results.
-        goals_for, goals_against: goals over all matches.
-        shots, shots_on_target: over all matches.
-        shot_direction_error_deg: mean |error| over every shot of every match, degrees.
-        possession: mean possession over the matches.
-        fouls: fouls over all matches.
-    """
-
-    team: str
-    mode: str
-    wins: int
-    draws: int
-    losses: int
-    goals_for: int
-    goals_against: int
-    shots: int
-    shots_on_target: int
-    shot_direction_error_deg: float
-    possession: float
-    fouls: int
-
-    @property
-    def shot_accuracy(self) -> float:
-        """Shots on target / shots (NaN without shots)."""
-        return self.shots_on_target / self.shots if self.shots else math.nan
-
-    def to_json(self) -> dict[str, object]:
-        """JSON object of the summary."""
-        return {"mode": self.mode, "wins": self.wins, "draws": self.draws,
-                "losses": self.losses, "goals_for": self.goals_for,
-                "goals_against": self.goals_against, "shots": self.shots,
-                "shots_on_target": self.shots_on_target,
-                "shot_accuracy": _num(self.shot_accuracy, 6),
-                "shot_direction_error_deg": _num(self.shot_direction_error_deg, 6),
-                "possession": round(self.possession, 6), "fouls": self.fouls}
-
-
-def summarise_side(results: list[MatchResult] | tuple[MatchResult, ...],
-                   team: str) -> SideSummary:
-    """The record of ``team`` over ``results``."""
-    me = 0 if team == "blue" else 1
-    wins = sum(1 for r in results if r.score[me] > r.score[1 - me])
-    draws = sum(1 for r in results if r.score[me] == r.score[1 - me])
-    stats = [r.stats(team) for r in results]
-    errors = [abs(e) for s in stats for e in s.shot_direction_errors_deg if math.isfinite(e)]
-    return SideSummary(
-        team=team,
-        mode=results[0].config.mode(team) if results else "",
-        wins=wins, draws=draws, losses=len(results) - wins - draws,
-        goals_for=sum(r.score[me] for r in results),
-        goals_against=sum(r.score[1 - me] for r in results),
-        shots=sum(s.shots for s in stats),
-        shots_on_target=sum(s.shots_on_target for s in stats),
-        shot_direction_error_deg=statistics.fmean(errors) if errors else math.nan,
-        possession=statistics.fmean(s.possession for s in stats) if stats else 0.0,
-        fouls=sum(s.fouls for s in stats),
-    )
-
-
-@dataclass(frozen=True)
-class TournamentResult:
-    """Every match of a tournament, in seed order, and each side's record."""
-
-    config: TournamentConfig
-    matches: tuple[MatchResult, ...]
-    wall_time_s: float
-
-    def side(self, team: str) -> SideSummary:
-        """The record of ``team`` ("blue" or "yellow")."""
-        return summarise_side(self.matches, team)
-
-    def to_json(self) -> dict[str, object]:
-        """The tournament document: per-side summaries and each match's score and stats."""
-        c = self.config
-        return {
-            "config": {"matches": c.matches, "blue_mode": c.blue_mode,
-                       "yellow_mode": c.yellow_mode, "duration_s": c.duration_s,
-                       "seed": c.seed, "division": c.division, "vision": c.vision},
-            "summary": {t: self.side(t).to_json() for t in TEAMS},
-            "matches": [{"seed": r.config.seed, **{k: v for k, v in r.to_json().items()
-                                                    if k != "events"}}
-                        for r in self.matches],
-            "wall_time_s": round(self.wall_time_s, 3),
-        }
-
-
-def _play(cfg: MatchConfig) -> MatchResult:
-    """Worker-process entry point."""
-    return run_match(cfg)
-
-
-def run_tournament(cfg: TournamentConfig, progress: bool = False) -> TournamentResult:
-    """Play ``cfg.matches`` matches (seeds ``seed + k``) in ``cfg.jobs`` processes."""
-    configs = [cfg.match_config(k) for k in range(cfg.matches)]
-    t0 = time.perf_counter()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(configs), desc="matches", unit="match", file=sys.stderr)
-    results: list[MatchResult] = []
-    try:
-        if cfg.jobs <= 1 or len(configs) == 1:
-            for c in configs:
-                results.append(run_match(c))
-                if bar is not None:
-                    bar.update(1)
-        else:
-            with ProcessPoolExecutor(max_workers=min(cfg.jobs, len(configs))) as pool:
-                for r in pool.map(_play, configs, chunksize=1):
-                    results.append(r)
-                    if bar is not None:
-                        bar.update(1)
-    finally:
-        if bar is not None:
-            bar.close()
-    return TournamentResult(cfg, tuple(results), time.perf_counter() - t0)
-
-
 def without_wall_time(doc: dict) -> dict:
     """A match or tournament document without its wall-clock entries (for comparing runs)."""
     out = {k: v for k, v in doc.items() if k != "wall_time_s"}
@@ -792,13 +567,8 @@ __all__ = [
     "VISIONS",
     "MatchConfig",
     "MatchResult",
-    "SideSummary",
-    "TournamentConfig",
-    "TournamentResult",
     "event_to_json",
-    "kickoff_formation",
+    "json_float",
     "run_match",
-    "run_tournament",
-    "summarise_side",
     "without_wall_time",
 ]

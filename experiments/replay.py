@@ -41,7 +41,8 @@ from typing import TextIO
 import cv2
 import numpy as np
 
-from sim2d import BallParams, ChassisParams, Field
+from sim2d import BallParams, ChassisParams
+from vision.field import Field
 
 # BGR colours of the schematic view.
 _CARPET = (40, 100, 35)

@@ -36,9 +36,10 @@ import math
 from dataclasses import dataclass, field
 
 from robot_ctrl import wrap
-from sim2d import BallParams, ChassisParams, Field
+from sim2d import BallParams, ChassisParams
 from sim2d.actuators import DRIBBLER_REACH_M
-from strategy.types import TEAMS, GameEvent, attack_sign
+from strategy.types import GameEvent
+from vision.field import TEAMS, Field, attack_sign
 
 BALL_RADIUS_M = BallParams().radius_m
 """SSL ball radius (43 mm ball), m: the simulator's ball."""

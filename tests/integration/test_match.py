@@ -1,4 +1,4 @@
-"""Match runner, statistics, replay outputs and the match / tournament CLI.
+"""Match runner, statistics, replay outputs and the match / tournament CLI (experiments/).
 
 One short seeded 6 v 6 match (with log and video) is played once per module
 and shared; a second run of the same config checks determinism.
@@ -11,22 +11,17 @@ import cv2
 import pytest
 
 from experiments.cli import main
-from sim2d import Field
-from strategy.match import (
-    MatchConfig,
-    TournamentConfig,
-    kickoff_formation,
-    run_match,
-    run_tournament,
-    without_wall_time,
-)
-from strategy.replay import FrameRecord, read_log, render_log
-from strategy.stats import (
+from experiments.formation import kickoff_formation
+from experiments.match import MatchConfig, run_match, without_wall_time
+from experiments.match_stats import (
     MatchStats,
     crosses_goal_mouth,
     direction_error_rad,
     is_goal_target,
 )
+from experiments.replay import FrameRecord, read_log, render_log
+from experiments.tournament import TournamentConfig, run_tournament
+from sim2d import Field
 from strategy.types import GameEvent
 
 DIV_B = Field.division_b()
@@ -227,7 +222,7 @@ def test_bad_configs_are_refused():
 def test_navigators_assume_the_world_models_latency(vision, latency_s):
     # The camera world model delivers undelayed frames; the navigators used to assume the
     # fast model's two frames whatever the vision.
-    from strategy.match import _Match
+    from experiments.match import _Match
 
     m = _Match(MatchConfig(duration_s=2.0, seed=1, vision=vision))
     assert m.world_model.latency_s == pytest.approx(latency_s, abs=1e-12)
@@ -237,7 +232,8 @@ def test_navigators_assume_the_world_models_latency(vision, latency_s):
 
 
 def test_ball_placement_waits_for_a_robot_on_the_spot_then_nudges():
-    from strategy.match import PLACEMENT_WAIT_S, _Match
+    from experiments.match import _Match
+    from experiments.placement import PLACEMENT_WAIT_S
 
     m = _Match(MatchConfig(duration_s=10.0, seed=1))
     world = m.world
@@ -294,13 +290,14 @@ def test_cli_errors_exit_2(capsys):
 @pytest.mark.parametrize("option", ["--json", "--log", "--video"])
 def test_cli_refuses_unwritable_outputs_before_playing(option, tmp_path, capsys, monkeypatch):
     # An output path that cannot be written used to fail only after the whole match.
-    import strategy.match
+    import experiments.match
+    import experiments.tournament
 
     def must_not_run(*args, **kwargs):
         raise AssertionError("the match ran before the output paths were checked")
 
-    monkeypatch.setattr(strategy.match, "run_match", must_not_run)
-    monkeypatch.setattr(strategy.match, "run_tournament", must_not_run)
+    monkeypatch.setattr(experiments.match, "run_match", must_not_run)
+    monkeypatch.setattr(experiments.tournament, "run_tournament", must_not_run)
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder", encoding="utf-8")
     suffix = {"--json": "m.json", "--log": "m.jsonl", "--video": "m.mp4"}[option]
