@@ -15,6 +15,7 @@ from robot_ctrl import (
     RobotParams,
     SensorSample,
 )
+from sim2d.clock import COMPASS_PERIOD_TICKS, CONTROL_PERIOD_TICKS, Periodic
 
 CONTROL_BUDGET_US = 1e6 / 140.0
 
@@ -29,12 +30,13 @@ class ControlBench:
 
 def _samples(n: int) -> list[SensorSample]:
     """A turning robot's readings: a compass sample every 7th period (20 Hz of 140 Hz)."""
+    compass_due = Periodic(COMPASS_PERIOD_TICKS // CONTROL_PERIOD_TICKS)  # in control periods
     out = []
     for k in range(n):
         t = k / 140.0
         w = 2.0 * math.sin(0.5 * t)
         wheels = tuple(0.08 * w + 0.3 * math.sin(t + i) for i in range(4))
-        compass = math.atan2(math.sin(0.3 * t), math.cos(0.3 * t)) if k % 7 == 0 else None
+        compass = math.atan2(math.sin(0.3 * t), math.cos(0.3 * t)) if compass_due.fires(k) else None
         out.append(SensorSample(wheel_speeds_mps=wheels, gyro_rad_s=w, compass_rad=compass))
     return out
 

@@ -320,12 +320,15 @@ class _Match:
         self.log = FrameLog(cfg.log) if cfg.log is not None else None
         self.video = (MatchVideo(cfg.video, field_, every=cfg.video_every, title=title)
                       if cfg.video is not None else None)
-        world.add_periodic(1, self._on_tick)
+        # Two parts of the world's clock, in this order within a tick: the kick
+        # watch (every tick) sees the ball before a frame (every camera period) uses it.
+        world.add_periodic(1, self._watch_kicks, name="kick watch")
+        world.add_periodic(CAMERA_PERIOD_TICKS, self._on_frame, name="camera frame")
 
-    # ------------------------------------------------------------ clock callback
+    # ----------------------------------------------------------- clock parts
 
-    def _on_tick(self, world: World) -> None:
-        """Every tick: remember the ball right after a possible kick; every 14th: a frame."""
+    def _watch_kicks(self, world: World) -> None:
+        """Every tick: remember the ball (and the watched robots) right after a possible kick."""
         k = world.tick
         if self.watching:
             b = world.ball_truth()
@@ -335,7 +338,10 @@ class _Match:
                     pose = world.robot_truth(*key)
                     post.robots[key] = (pose.x_m, pose.y_m)
                 self.post[k] = post
-        if k % CAMERA_PERIOD_TICKS == 0 and not self.done:
+
+    def _on_frame(self, world: World) -> None:
+        """Every camera period: one frame of the match (unless it is over)."""
+        if not self.done:
             self._frame(world)
 
     # ----------------------------------------------------------------- a frame

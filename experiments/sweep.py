@@ -115,7 +115,13 @@ from experiments.lab import DEFAULT_LAB, Lab
 from robot_ctrl import EstimatorConfig, MotionCommand, wrap
 from robot_ctrl.estimators import inverse_variance_weights
 from sim2d import Field, SensorSuite
-from sim2d.clock import BASE_RATE_HZ, COMPASS_PERIOD_TICKS, CONTROL_PERIOD_TICKS, ticks_for
+from sim2d.clock import (
+    BASE_RATE_HZ,
+    COMPASS_PERIOD_TICKS,
+    CONTROL_PERIOD_TICKS,
+    Periodic,
+    ticks_for,
+)
 
 MAX_ROBOTS_PER_WORLD = 32
 """Blue and yellow robots 0–15."""
@@ -345,10 +351,10 @@ def _window_mean_square(k: np.ndarray, model: FusionErrorModel, steps: int, firs
     a_ct, a_nt = a_c.transpose(0, 2, 1), a_n.transpose(0, 2, 1)
     p = np.zeros((nk, 5, 5))
     p[:, np.arange(5), np.arange(5)] = p0_diag
-    m = model.steps_per_compass
+    compass = Periodic(model.steps_per_compass)  # in control steps, not ticks
     total = np.zeros(nk)
     for j in range(steps):
-        if j % m == 0:
+        if compass.fires(j):
             p = a_c @ p @ a_ct + q_c
         else:
             p = a_n @ p @ a_nt + q_n
