@@ -58,11 +58,11 @@ MAX_BALL_SPEED_MPS = 6.5
 """Largest legal ball speed after a kick (rules §8.3.7), m/s."""
 
 MAX_ROBOT_RADIUS_M = 0.09
-"""Largest robot radius the rules allow (Ø 0.18 m, rules §3.1.1), m; the geometry
+"""Largest robot radius the rules allow (Ø 0.18 m, rules §3.2.2 "Shape"), m; the geometry
 packet's ``max_robot_radius``."""
 
 MAX_ROBOT_HEIGHT_M = 0.15
-"""Largest robot height the rules allow (rules §3.1.1), m."""
+"""Largest robot height the rules allow (rules §3.2.2 "Shape"), m."""
 
 TEAMS: tuple[str, str] = ("blue", "yellow")
 """The two teams, by the colour of their centre dot."""
