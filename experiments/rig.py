@@ -17,7 +17,8 @@ from robot_ctrl import wrap
 from sim2d import ChassisParams, Field, World
 from sim2d.camera import CameraParams, CameraRecorder, FrameRenderer
 from sim2d.camera.render import BallView, RobotView
-from vision.colors import ColorProfile, auto_calibrate
+from vision.color_autocal import auto_calibrate
+from vision.colors import ColorProfile
 from vision.pipeline import VisionPipeline
 
 
@@ -35,7 +36,7 @@ def shared_renderer(params: CameraParams, field: Field,
 def lab_color_profile(params: CameraParams, field: Field,
                       chassis: ChassisParams | None = None) -> ColorProfile:
     """The colour thresholds of this camera, calibrated once per lab session the way
-    a team does at set-up: :func:`vision.colors.auto_calibrate` on one frame with
+    a team does at set-up: :func:`vision.color_autocal.auto_calibrate` on one frame with
     both teams' patterns (IDs 0–3 each) and a ball spread over the floor.
 
     Every trial then reuses them (building and calibrating per trial costs

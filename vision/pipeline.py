@@ -30,7 +30,8 @@ import numpy as np
 
 from vision.blobs import BlobSet, SizeFilter, find_blobs, to_plane
 from vision.calibration import CameraCalibration
-from vision.colors import ColorProfile, auto_calibrate, check_bgr, classify
+from vision.color_autocal import auto_calibrate
+from vision.colors import ColorProfile, check_bgr, classify
 from vision.detect import DEFAULT_PATTERN, PatternConfig, detect_balls, detect_robots
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DOT_RADIUS_M
 from vision.types import FrameDetections
@@ -58,7 +59,7 @@ class VisionPipeline:
     Args:
         calibration: the camera; None detects in pixels only (no x_m, y_m, theta).
         profile: colour thresholds; None calibrates them automatically from the
-            first frame processed (:func:`vision.colors.auto_calibrate`).
+            first frame processed (:func:`vision.color_autocal.auto_calibrate`).
         robot_height_m: height of the marker plane (robot tops) above the floor, m.
         undistort: "points" (undistort blob centroids) or "frame" (remap the frame).
         pattern: tolerances of the pattern match.

@@ -1,9 +1,11 @@
 """Helpers shared by the command groups: the lab of ``--sim/--robot/--design``,
-writing a text output (stdout or a file)."""
+writing a text output (stdout or a file), argument validators (``type=`` of
+``add_argument``)."""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -41,3 +43,25 @@ def write_text_output(text: str, out: str | None, prog: str) -> int:
         return 2
     print(f"wrote {out}")
     return 0
+
+
+def positive_float(text: str) -> float:
+    """``type=`` of an argument that must be a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return value
+
+
+def nonneg_float(text: str) -> float:
+    """``type=`` of an argument that must be a finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value

@@ -46,7 +46,7 @@ def render_board(calibration: CameraCalibration, rays: np.ndarray, supersample: 
     """A grey uint8 image of the board at pose (board → camera Rodrigues ``rvec``, ``tvec``, m).
 
     The board's inner corner (c, r) is at (c·square, r·square, 0) in its frame
-    (:func:`vision.calibrate.board_points_m`); the checker area has one more
+    (:func:`vision.camera_fit.board_points_m`); the checker area has one more
     square on each side than the inner corners, then a white margin of one
     square.
     """

@@ -8,13 +8,13 @@ import pytest
 
 from tests.vision.synth import SHADES, Palette, Scene, SynthRobot, lab_camera, render
 from vision.calibration import CameraCalibration
+from vision.color_autocal import auto_calibrate
 from vision.colors import (
     COLOR_NAMES,
     DEFAULT_PROFILE,
     ColorProfile,
     ColorProfileError,
     HsvRange,
-    auto_calibrate,
     classify,
 )
 from vision.pattern import pattern_dots

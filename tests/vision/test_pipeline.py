@@ -1,9 +1,8 @@
-"""The pipeline end to end on rendered frames, its input checks, drawing, CLI and bench."""
+"""The pipeline end to end on rendered frames, its input checks, drawing and bench
+(``vision detect`` is tested in tests/experiments/test_cli_vision.py)."""
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 
 import cv2
@@ -14,8 +13,8 @@ from robot_ctrl import wrap
 from tests.vision.synth import SHADES, Palette, Scene, SynthRobot, lab_camera, render, robot_grid
 from vision.bench import bench_vision
 from vision.calibration import CalibrationError, CameraCalibration
-from vision.cli_detect import add_detect_parser
-from vision.colors import DEFAULT_PROFILE, auto_calibrate
+from vision.color_autocal import auto_calibrate
+from vision.colors import DEFAULT_PROFILE
 from vision.pipeline import VisionPipeline, draw_detections
 
 CAMERA = lab_camera()
@@ -151,77 +150,6 @@ def test_drawing_does_not_touch_the_frame_or_the_result():
     assert np.array_equal(frame, before) and out.shape == frame.shape
     assert not np.array_equal(out, frame)
     assert pipe.process(frame) == det
-
-
-# ------------------------------------------------------------------------ CLI
-
-
-def _cli(capsys, *argv):
-    parser = argparse.ArgumentParser(prog="vision")
-    add_detect_parser(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["detect", *map(str, argv)])
-    code = args.func(args)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-@pytest.fixture(scope="module")
-def scene_png(tmp_path_factory):
-    robots = (SynthRobot("blue", 3, 0.3, 0.2, 1.0), SynthRobot("yellow", 14, -0.9, -0.5, -2.0))
-    path = tmp_path_factory.mktemp("cli") / "scene.png"
-    cv2.imwrite(str(path), render(CAMERA, Scene(robots, ((1.0, -1.0),)), seed=10))
-    calib = path.with_name("calib.yaml")
-    CAMERA.save(calib)
-    return path, calib
-
-
-def test_cli_json_without_and_with_calibration(capsys, scene_png):
-    image, calib = scene_png
-    code, out, err = _cli(capsys, image, "--json")
-    assert code == 0 and err == ""
-    doc = json.loads(out)
-    assert set(doc) == {"robots", "balls"}
-    assert sorted((r["team"], r["robot_id"]) for r in doc["robots"]) == [("blue", 3),
-                                                                          ("yellow", 14)]
-    assert all(set(r) == {"team", "robot_id", "pixel_x", "pixel_y", "confidence"}
-               for r in doc["robots"])
-    assert [set(b) for b in doc["balls"]] == [{"pixel_x", "pixel_y", "confidence"}]
-    code, out, _ = _cli(capsys, image, "--json", "--calib", calib, "--robot-height", "0.14")
-    doc = json.loads(out)
-    assert all(set(r) == {"team", "robot_id", "pixel_x", "pixel_y", "confidence", "x_m", "y_m",
-                          "theta_rad"} for r in doc["robots"])
-    (ball,) = doc["balls"]
-    assert set(ball) == {"pixel_x", "pixel_y", "confidence", "x_m", "y_m"}
-    assert math.hypot(ball["x_m"] - 1.0, ball["y_m"] + 1.0) < 0.005
-    blue = next(r for r in doc["robots"] if r["team"] == "blue")
-    assert math.hypot(blue["x_m"] - 0.3, blue["y_m"] - 0.2) < 0.002
-
-
-def test_cli_table_and_colour_profile(capsys, scene_png, tmp_path):
-    image, calib = scene_png
-    profile = tmp_path / "colors.yaml"
-    auto_calibrate(cv2.imread(str(image))).save(profile)
-    code, out, _ = _cli(capsys, image, "--calib", calib, "--colors", profile)
-    assert code == 0
-    assert "2 robot(s), 1 ball(s)" in out and "theta_deg" in out and "yellow  14" in out
-
-
-def test_cli_errors_name_the_file_or_key(capsys, scene_png, tmp_path):
-    image, calib = scene_png
-    code, out, err = _cli(capsys, tmp_path / "nope.png")
-    assert code == 2 and out == "" and "nope.png" in err and len(err.strip().splitlines()) == 1
-    junk = tmp_path / "junk.png"
-    junk.write_bytes(b"not an image")
-    code, _, err = _cli(capsys, junk)
-    assert code == 2 and "junk.png" in err
-    broken = tmp_path / "broken.yaml"
-    broken.write_text(calib.read_text().replace("rvec", "rotation"))
-    code, _, err = _cli(capsys, image, "--calib", broken)
-    assert code == 2 and "'rvec'" in err
-    other = tmp_path / "other.yaml"
-    CameraCalibration.looking_down(640, 480, 500.0, (0, 0, 4.0)).save(other)
-    code, _, err = _cli(capsys, image, "--calib", other)
-    assert code == 2 and "780×580" in err and "640×480" in err
 
 
 def test_bench_reports_rates():

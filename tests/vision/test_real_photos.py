@@ -11,8 +11,6 @@ each has its own labels. IDs are not checked (the markers are not the standard g
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 from pathlib import Path
 
@@ -20,7 +18,6 @@ import cv2
 import numpy as np
 import pytest
 
-from vision.cli_detect import add_detect_parser
 from vision.colors import classify
 from vision.pipeline import VisionPipeline
 
@@ -73,14 +70,3 @@ def test_automatic_colours_leave_carpet_lines_and_floor_out(photo):
     assert cv2.countNonZero(masks.orange) < 0.01 * n  # balls, a box, patches of wooden floor
     stats = cv2.connectedComponentsWithStats(masks.blue)[2]
     assert np.count_nonzero(stats[1:, cv2.CC_STAT_AREA] >= 20) == 6
-
-
-def test_cli_detect_json_on_the_photo(photo, capsys):
-    name = photo[0]
-    parser = argparse.ArgumentParser(prog="vision")
-    add_detect_parser(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["detect", str(DATA / name), "--json"])
-    assert args.func(args) == 0
-    doc = json.loads(capsys.readouterr().out)
-    _check([(r["team"], r["pixel_x"], r["pixel_y"]) for r in doc["robots"]], LABELS_PX[name])
-    assert all("x_m" not in r for r in doc["robots"])

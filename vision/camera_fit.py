@@ -1,4 +1,4 @@
-"""Camera calibration from images: intrinsics from a checkerboard, pose from field points.
+"""Fitting the camera to images: intrinsics from a checkerboard, pose from field points.
 
 Two OpenCV steps, as every SSL team runs them:
 
@@ -12,7 +12,8 @@ Two OpenCV steps, as every SSL team runs them:
    (SQPnP for a global start, then Levenberg–Marquardt refinement) gives
    ``rvec, tvec`` world → camera in the world frame of DESIGN.md §3.
 
-:func:`build_calibration` packs the result into a :class:`CameraCalibration`.
+:func:`build_calibration` packs the result into a :class:`CameraCalibration`, the
+model and file of :mod:`vision.calibration`.
 """
 
 from __future__ import annotations

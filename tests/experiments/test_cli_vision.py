@@ -1,8 +1,10 @@
-"""`smallsize vision ...`: exit codes and messages, and small end-to-end runs."""
+"""`smallsize vision ...` (experiments/cli/vision.py): exit codes and messages, and small
+end-to-end runs."""
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import types
@@ -12,9 +14,13 @@ import cv2
 import numpy as np
 import pytest
 
+from experiments.cli.vision import add_detect_parser, register
 from tests.vision.boards import board_to_camera_pose, camera_rays, render_board
+from tests.vision.synth import Scene, SynthRobot, lab_camera, render
+from tests.vision.test_real_photos import DATA as PHOTOS
+from tests.vision.test_real_photos import LABELS_PX, _check
 from vision.calibration import CameraCalibration
-from vision.cli import register
+from vision.color_autocal import auto_calibrate
 from vision.io import POSE_COLUMNS, TruthRow, read_poses_csv, write_truth_csv
 from vision.pattern import ID_TABLE
 from vision.types import FrameDetections, RobotDetection
@@ -22,19 +28,12 @@ from vision.types import FrameDetections, RobotDetection
 CAMERA = CameraCalibration.looking_down(
     780, 580, 560.0, (0.0, 0.0, 4.0), dist_coeffs=(-0.22, 0.06, 0.0005, -0.0003, 0.0),
     principal_offset_px=(3.0, -2.0))
+LAB_CAMERA = lab_camera()
 
 
 @pytest.fixture
-def parser(monkeypatch):
-    """A top-level parser with the vision group (a stub ``detect`` if its module is absent)."""
-    try:
-        import vision.cli_detect  # noqa: F401
-    except ModuleNotFoundError as exc:
-        if exc.name != "vision.cli_detect":
-            raise
-        stub = types.ModuleType("vision.cli_detect")
-        stub.add_detect_parser = lambda sub: sub.add_parser("detect")  # type: ignore[attr-defined]
-        monkeypatch.setitem(sys.modules, "vision.cli_detect", stub)
+def parser():
+    """A top-level parser with the vision group."""
     top = argparse.ArgumentParser(prog="smallsize")
     register(top.add_subparsers(dest="command"))
     return top
@@ -314,3 +313,87 @@ def test_calibrate_with_a_board_lying_on_the_field(parser, capsys, tmp_path, boa
                        "0.03", "--image-for-extrinsics", on_field, "--field-board", "7x5",
                        "--out", out_path)
     assert code == 2 and "on_field.png" in err
+
+
+# ------------------------------------------------------------------ detect
+
+
+def _cli(capsys, *argv):
+    parser = argparse.ArgumentParser(prog="vision")
+    add_detect_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["detect", *map(str, argv)])
+    code = args.func(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def scene_png(tmp_path_factory):
+    robots = (SynthRobot("blue", 3, 0.3, 0.2, 1.0), SynthRobot("yellow", 14, -0.9, -0.5, -2.0))
+    path = tmp_path_factory.mktemp("cli") / "scene.png"
+    cv2.imwrite(str(path), render(LAB_CAMERA, Scene(robots, ((1.0, -1.0),)), seed=10))
+    calib = path.with_name("calib.yaml")
+    LAB_CAMERA.save(calib)
+    return path, calib
+
+
+def test_cli_json_without_and_with_calibration(capsys, scene_png):
+    image, calib = scene_png
+    code, out, err = _cli(capsys, image, "--json")
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert set(doc) == {"robots", "balls"}
+    assert sorted((r["team"], r["robot_id"]) for r in doc["robots"]) == [("blue", 3),
+                                                                          ("yellow", 14)]
+    assert all(set(r) == {"team", "robot_id", "pixel_x", "pixel_y", "confidence"}
+               for r in doc["robots"])
+    assert [set(b) for b in doc["balls"]] == [{"pixel_x", "pixel_y", "confidence"}]
+    code, out, _ = _cli(capsys, image, "--json", "--calib", calib, "--robot-height", "0.14")
+    doc = json.loads(out)
+    assert all(set(r) == {"team", "robot_id", "pixel_x", "pixel_y", "confidence", "x_m", "y_m",
+                          "theta_rad"} for r in doc["robots"])
+    (ball,) = doc["balls"]
+    assert set(ball) == {"pixel_x", "pixel_y", "confidence", "x_m", "y_m"}
+    assert math.hypot(ball["x_m"] - 1.0, ball["y_m"] + 1.0) < 0.005
+    blue = next(r for r in doc["robots"] if r["team"] == "blue")
+    assert math.hypot(blue["x_m"] - 0.3, blue["y_m"] - 0.2) < 0.002
+
+
+def test_cli_table_and_colour_profile(capsys, scene_png, tmp_path):
+    image, calib = scene_png
+    profile = tmp_path / "colors.yaml"
+    auto_calibrate(cv2.imread(str(image))).save(profile)
+    code, out, _ = _cli(capsys, image, "--calib", calib, "--colors", profile)
+    assert code == 0
+    assert "2 robot(s), 1 ball(s)" in out and "theta_deg" in out and "yellow  14" in out
+
+
+def test_cli_errors_name_the_file_or_key(capsys, scene_png, tmp_path):
+    image, calib = scene_png
+    code, out, err = _cli(capsys, tmp_path / "nope.png")
+    assert code == 2 and out == "" and "nope.png" in err and len(err.strip().splitlines()) == 1
+    junk = tmp_path / "junk.png"
+    junk.write_bytes(b"not an image")
+    code, _, err = _cli(capsys, junk)
+    assert code == 2 and "junk.png" in err
+    broken = tmp_path / "broken.yaml"
+    broken.write_text(calib.read_text().replace("rvec", "rotation"))
+    code, _, err = _cli(capsys, image, "--calib", broken)
+    assert code == 2 and "'rvec'" in err
+    other = tmp_path / "other.yaml"
+    CameraCalibration.looking_down(640, 480, 500.0, (0, 0, 4.0)).save(other)
+    code, _, err = _cli(capsys, image, "--calib", other)
+    assert code == 2 and "780×580" in err and "640×480" in err
+
+
+@pytest.mark.skipif(not PHOTOS.is_dir(),
+                    reason=f"real field photos not available ({PHOTOS} is absent)")
+@pytest.mark.parametrize("name", sorted(LABELS_PX))
+def test_cli_detect_json_on_the_photo(name, capsys):
+    parser = argparse.ArgumentParser(prog="vision")
+    add_detect_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["detect", str(PHOTOS / name), "--json"])
+    assert args.func(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    _check([(r["team"], r["pixel_x"], r["pixel_y"]) for r in doc["robots"]], LABELS_PX[name])
+    assert all("x_m" not in r for r in doc["robots"])

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from tests.vision.boards import board_to_camera_pose, camera_rays, render_board
-from vision.calibrate import (
+from vision.calibration import CameraCalibration
+from vision.camera_fit import (
     board_points_m,
     build_calibration,
     calibrate_intrinsics,
@@ -17,7 +18,6 @@ from vision.calibrate import (
     solve_extrinsics,
     solve_extrinsics_from_board,
 )
-from vision.calibration import CameraCalibration
 
 BOARD = (9, 6)
 SQUARE_M = 0.03
