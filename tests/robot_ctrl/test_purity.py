@@ -1,7 +1,9 @@
-"""robot_ctrl runs on robots: standard library only, nothing else of this project."""
+"""robot_ctrl runs on robots: no clock in the step path.
+
+(That it imports only the standard library is checked in tests/test_layering.py.)
+"""
 
 import ast
-import sys
 from pathlib import Path
 
 import robot_ctrl
@@ -17,14 +19,6 @@ def _imports(path):
                 yield alias.name.split(".")[0]
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             yield node.module.split(".")[0]
-
-
-def test_only_stdlib_and_itself():
-    files = sorted(PACKAGE.rglob("*.py"))
-    assert len(files) >= 10
-    allowed = set(sys.stdlib_module_names) | {"robot_ctrl", "__future__"}
-    offenders = {(f.name, m) for f in files for m in _imports(f) if m not in allowed}
-    assert offenders == set()
 
 
 def test_step_path_reads_no_clock():

@@ -16,7 +16,6 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pytest
 
-from sim2d import Field
 from strategy.referee import Referee, RefereeConfig, free_kick_position
 from strategy.types import (
     BallObservation,
@@ -27,6 +26,7 @@ from strategy.types import (
     Stage,
     WorldState,
 )
+from vision.field import Field
 
 FPS = 60
 FRAME_S = 1.0 / FPS
