@@ -17,7 +17,7 @@ Per frame, for one robot (:meth:`Navigator.drive`):
    margin, and out of a keep-out circle around the ball (STOP, free kicks);
    where the circle reaches beyond the field or into an area (a ball at a
    corner) it is the nearest allowed point of the circle
-   (:meth:`Navigator.legal_target`).
+   (:meth:`Navigator.legal_target`, :mod:`strategy.legality`).
 3. **Straight trajectory.** The synchronised 2-D bang-bang trajectory
    ``p(t)`` (:mod:`strategy.trajectory`) is checked against every obstacle,
    robots moving at constant velocity ``o(t) = o_now + v_o·t``, at
@@ -60,6 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robot_ctrl import MotionCommand, wrap
+from strategy.legality import Box, defense_boxes, legal_point
 from strategy.trajectory import BangBang2D
 from strategy.types import (
     RobotObservation,
@@ -150,46 +151,6 @@ class NavConfig:
 Obstacle = tuple[float, float, float, float, float]
 
 
-_EDGE_TOL_M = 1e-9
-"""Points this close to a field line or box edge count as on it (crossings are computed)."""
-
-
-def _allowed(x: float, y: float, lim_x: float, lim_y: float,
-             boxes: list[tuple[float, float, float, float]]) -> bool:
-    """True when (x, y) is within the field limits (|x| ≤ lim_x, |y| ≤ lim_y) and not
-    strictly inside any of ``boxes`` (x_lo, x_hi, y_lo, y_hi), m."""
-    t = _EDGE_TOL_M
-    if abs(x) > lim_x + t or abs(y) > lim_y + t:
-        return False
-    return all(not (x0 + t < x < x1 - t and y0 + t < y < y1 - t) for x0, x1, y0, y1 in boxes)
-
-
-def _circle_crossings(cx: float, cy: float, r: float, lim_x: float, lim_y: float,
-                      boxes: list[tuple[float, float, float, float]]
-                      ) -> list[tuple[float, float]]:
-    """Points where the circle (cx, cy, r) crosses the field lines x = ±lim_x, y = ±lim_y
-    and the lines of the boxes' edges: on a vertical line x = X,
-    ``(X, cy ± √(r² − (X − cx)²))`` when |X − cx| ≤ r; likewise on horizontal ones."""
-    xs = [-lim_x, lim_x]
-    ys = [-lim_y, lim_y]
-    for x0, x1, y0, y1 in boxes:
-        xs += (x0, x1)
-        ys += (y0, y1)
-    out = []
-    r2 = r * r
-    for xl in xs:
-        h2 = r2 - (xl - cx) ** 2
-        if h2 >= 0.0:
-            h = math.sqrt(h2)
-            out += ((xl, cy + h), (xl, cy - h))
-    for yl in ys:
-        h2 = r2 - (yl - cy) ** 2
-        if h2 >= 0.0:
-            h = math.sqrt(h2)
-            out += ((cx + h, yl), (cx - h, yl))
-    return out
-
-
 class Navigator:
     """One robot's motion planner (state: commands sent, the current sub-destination).
 
@@ -222,12 +183,8 @@ class Navigator:
         self._boxes_cache: tuple | None = None
         self.last_trajectory: BangBang2D | None = None
         self.blocked = False
-        f = field
-        self._hl = f.half_length_m
-        self._hw = f.half_width_m
-        self._has_def = f.has_defense_areas
-        self._def_depth = f.defense_area_depth_m
-        self._def_half_w = 0.5 * f.defense_area_width_m
+        self._hl = field.half_length_m
+        self._hw = field.half_width_m
         self._sign = attack_sign(team)
 
     @property
@@ -267,82 +224,27 @@ class Navigator:
 
     # ------------------------------------------------------------ legality
 
-    def _defense_boxes(self) -> list[tuple[float, float, float, float]]:
-        """Forbidden defense areas as (x_lo, x_hi, y_lo, y_hi), grown by radius + margin
-        (computed once per field, side, role and configuration)."""
+    def _defense_boxes(self) -> list[Box]:
+        """Forbidden defense areas (:func:`strategy.legality.defense_boxes`), grown by
+        radius + margin (computed once per field, side, role and configuration)."""
         key = (self.is_keeper, self.config)
         cached = self._boxes_cache
         if cached is not None and cached[0] == key:
             return cached[1]
-        boxes = self._compute_defense_boxes()
-        self._boxes_cache = (key, boxes)
-        return boxes
-
-    def _compute_defense_boxes(self) -> list[tuple[float, float, float, float]]:
-        if not self._has_def:
-            return []
         c = self.config
-        g = c.robot_radius_m + c.defense_margin_m
-        hl, d, hw = self._hl, self._def_depth, self._def_half_w
-        boxes = []
-        for side in (-1.0, 1.0):
-            own = side == -self._sign
-            if own and self.is_keeper:
-                continue
-            if side < 0:
-                boxes.append((-hl - 1.0, -hl + d + g, -hw - g, hw + g))
-            else:
-                boxes.append((hl - d - g, hl + 1.0, -hw - g, hw + g))
+        boxes = defense_boxes(self.field, self.team, self.is_keeper,
+                              c.robot_radius_m + c.defense_margin_m)
+        self._boxes_cache = (key, boxes)
         return boxes
 
     def legal_target(self, x: float, y: float, keepout: tuple[float, float, float] | None = None
                      ) -> tuple[float, float]:
-        """The nearest allowed point to (x, y): inside the field, out of forbidden defense
-        areas, outside the ``keepout`` circle (cx, cy, r), m.
-
-        The point is clamped into the field (``field_margin_m`` inside the lines) and
-        leaves a forbidden box by its nearest field-side edge. A point then inside the
-        circle goes radially out onto it, ``p = c + r·(q − c)/|q − c|``. Where that ``p``
-        is not allowed (the circle reaches beyond a field line or into a box, e.g. a
-        ball at a corner) the answer is the allowed point of the circle nearest to
-        ``p``: the allowed arcs of the circle end where it crosses a field line or a box
-        edge, so it is the nearest allowed one of those crossings. The field clamp
-        comes last (it only removes rounding, or decides if no point of the circle is
-        allowed).
-        """
+        """The nearest allowed point to (x, y): inside the field (``field_margin_m``
+        inside the lines), out of forbidden defense areas, outside the ``keepout``
+        circle (cx, cy, r), m (:func:`strategy.legality.legal_point`)."""
         c = self.config
-        lim_x = self._hl - c.field_margin_m
-        lim_y = self._hw - c.field_margin_m
-        x = min(max(x, -lim_x), lim_x)
-        y = min(max(y, -lim_y), lim_y)
-        boxes = self._defense_boxes()
-        for x0, x1, y0, y1 in boxes:
-            if x0 < x < x1 and y0 < y < y1:
-                # Leave by the nearest field-side edge (front or the two sides).
-                options = [(abs(y - y0), x, y0 - 1e-3), (abs(y1 - y), x, y1 + 1e-3)]
-                if x0 > 0:
-                    options.append((abs(x - x0), x0 - 1e-3, y))
-                else:
-                    options.append((abs(x1 - x), x1 + 1e-3, y))
-                _, x, y = min(options)
-        if keepout is None:
-            return x, y
-        cx, cy, r = keepout
-        dx, dy = x - cx, y - cy
-        d = math.hypot(dx, dy)
-        if d >= r:
-            return x, y
-        if d < 1e-6:
-            dx, dy, d = -self._sign, 0.0, 1.0
-        px, py = cx + dx * r / d, cy + dy * r / d
-        if not _allowed(px, py, lim_x, lim_y, boxes):
-            best, bx, by = math.inf, px, py
-            for qx, qy in _circle_crossings(cx, cy, r, lim_x, lim_y, boxes):
-                e = (qx - px) ** 2 + (qy - py) ** 2
-                if e < best and _allowed(qx, qy, lim_x, lim_y, boxes):
-                    best, bx, by = e, qx, qy
-            px, py = bx, by
-        return min(max(px, -lim_x), lim_x), min(max(py, -lim_y), lim_y)
+        return legal_point(x, y, self._hl - c.field_margin_m, self._hw - c.field_margin_m,
+                           self._defense_boxes(), keepout, self._sign)
 
     # ------------------------------------------------------------ collision check
 
@@ -381,9 +283,8 @@ class Navigator:
                 out.append(o)
         return out
 
-    def _first_hit(self, traj: BangBang2D, obstacles: list[Obstacle],
-                   boxes: list[tuple[float, float, float, float]], t_offset: float,
-                   dt: float, horizon: float, target: tuple[float, float],
+    def _first_hit(self, traj: BangBang2D, obstacles: list[Obstacle], boxes: list[Box],
+                   t_offset: float, dt: float, horizon: float, target: tuple[float, float],
                    ignore_at_target: bool = True) -> tuple[float, Obstacle | None] | None:
         """(time, obstacle) of the first collision of ``traj`` (None: free).
 
@@ -436,7 +337,7 @@ class Navigator:
 
     def _leg_if_free(self, x0: float, y0: float, vx0: float, vy0: float,
                      sub: tuple[float, float], xt: float, yt: float, limits: MotionLimits,
-                     obstacles: list[Obstacle], boxes: list[tuple[float, float, float, float]]
+                     obstacles: list[Obstacle], boxes: list[Box]
                      ) -> tuple[float, BangBang2D] | None:
         """(cost, leg 1) of the two-leg path via ``sub``: cost ``T₁ + T₂`` (+1 s when leg 2
         collides); when leg 1 itself collides, ``(−t_hit, leg 1)`` (a negative cost marks
@@ -463,7 +364,7 @@ class Navigator:
 
     @staticmethod
     def _point_free(x: float, y: float, obstacles: list[Obstacle],
-                    boxes: list[tuple[float, float, float, float]]) -> bool:
+                    boxes: list[Box]) -> bool:
         """True when (x, y) is outside every obstacle (now) and every box."""
         for ox, oy, _, _, r in obstacles:
             if math.hypot(x - ox, y - oy) < r:
@@ -474,7 +375,7 @@ class Navigator:
 
     def plan(self, x0: float, y0: float, vx0: float, vy0: float, xt: float, yt: float,
              limits: MotionLimits, obstacles: list[Obstacle],
-             boxes: list[tuple[float, float, float, float]]) -> BangBang2D:
+             boxes: list[Box]) -> BangBang2D:
         """The trajectory to follow now (module docstring, steps 3–4)."""
         c = self.config
         a, vmax = limits.a_max_mps2, limits.v_max_mps

@@ -3,7 +3,8 @@
 Each frame: the referee state picks a play (:func:`strategy.plays.select_play`);
 the keeper (robot 0, or the lowest id when 0 is missing) keeps goal; the
 field players get the play's role slots by minimum total distance to the
-slots' spots (Hungarian method with hysteresis, :func:`strategy.roles.assign_roles`),
+slots' spots (Hungarian method with hysteresis, :func:`strategy.roles.assign_roles`;
+each slot's role object from :func:`make_role`),
 the one with a slow ball on its dribbler (:func:`strategy.roles.ball_holder`)
 always the attacker;
 every robot's role produces its :class:`RobotAction`. Each robot has one
@@ -21,7 +22,7 @@ import numpy as np
 
 from robot_ctrl import MotionCommand
 from strategy.navigation import NavConfig, Navigator
-from strategy.plays import PlaySpec, center_keepout_m, select_play
+from strategy.plays import RUNNING_SLOTS, PlaySpec, RoleKind, Slot, center_keepout_m, select_play
 from strategy.roles import (
     Attacker,
     Defender,
@@ -33,7 +34,14 @@ from strategy.roles import (
     assign_roles,
     ball_holder,
 )
-from strategy.types import Command, RefereeState, RobotAction, WorldState, other_team
+from strategy.types import (
+    Command,
+    RefereeState,
+    RobotAction,
+    RobotObservation,
+    WorldState,
+    other_team,
+)
 from vision.field import Field
 
 _HOLDER_BONUS_M = 100.0
@@ -42,16 +50,23 @@ _RESTARTS = (Command.PREPARE_KICKOFF_BLUE, Command.PREPARE_KICKOFF_YELLOW,
              Command.DIRECT_FREE_BLUE, Command.DIRECT_FREE_YELLOW)
 
 
-def _make_role(key: str, nav: Navigator, defenders: int) -> Role:
-    if key == "attacker":
+MAX_FIELD_PLAYERS = len(RUNNING_SLOTS)
+"""Field players a team can have (every play has this many slots or none)."""
+
+
+def make_role(slot: Slot, nav: Navigator, defenders: int) -> Role:
+    """The role object for ``slot`` (the slot → role mapping), driving through ``nav``;
+    ``defenders`` is the number of defender slots in the play (they space by it)."""
+    kind = slot.kind
+    if kind is RoleKind.ATTACKER:
         return Attacker(nav)
-    if key == "kicker":
+    if kind is RoleKind.KICKER:
         return Kicker(nav)
-    if key.startswith("defender"):
-        return Defender(nav, int(key[8:]), defenders)
-    if key.startswith("supporter"):
-        return Supporter(nav, int(key[9:]))
-    raise ValueError(f"unknown role slot {key!r}")
+    if kind is RoleKind.DEFENDER:
+        return Defender(nav, slot.index, defenders)
+    if kind is RoleKind.SUPPORTER:
+        return Supporter(nav, slot.index)
+    raise ValueError(f"unknown role kind {kind!r}")
 
 
 class Team:
@@ -60,7 +75,7 @@ class Team:
     Args:
         team: "blue" or "yellow".
         field: the field.
-        robot_ids: the team's robot ids.
+        robot_ids: the team's robot ids (at most ``MAX_FIELD_PLAYERS`` + 1: the keeper).
         rng: seeds the navigators' random sub-destinations (default seed 0).
         nav_config: motion-planner settings (the robot's shape, frame period,
             latency, clearances); the roles use its ``shape`` too.
@@ -74,6 +89,9 @@ class Team:
         self.team = team
         self.field = field
         self.robot_ids = tuple(int(i) for i in robot_ids)
+        if len(self.robot_ids) > MAX_FIELD_PLAYERS + 1:
+            raise ValueError(f"robot_ids: at most {MAX_FIELD_PLAYERS + 1} robots (the plays' "
+                             f"slots and the keeper), got {len(self.robot_ids)}")
         self.nav_config = nav_config = nav_config if nav_config is not None else NavConfig()
         self._center_keepout_m = center_keepout_m(nav_config.shape.radius_m)
         rng = rng if rng is not None else np.random.default_rng(0)
@@ -84,7 +102,7 @@ class Team:
         self.keeper_id = 0 if 0 in self.robot_ids else min(self.robot_ids, default=0)
         self.hysteresis_m = hysteresis_m
         self._keeper = Goalkeeper(self.navigators[self.keeper_id]) if self.robot_ids else None
-        self._roles: dict[int, tuple[str, Role]] = {}
+        self._roles: dict[int, tuple[Slot, Role]] = {}
         self._restart: Command | None = None
         self._counter: int | None = None
         self._heading: dict[int, float] = {}
@@ -93,7 +111,7 @@ class Team:
     def roles(self) -> dict[int, str]:
         """Current role of every robot assigned one ("keeper", "attacker", "defender0", ...)."""
         out = {self.keeper_id: "keeper"} if self._keeper is not None else {}
-        out.update({rid: key for rid, (key, _) in self._roles.items()})
+        out.update({rid: slot.key for rid, (slot, _) in self._roles.items()})
         return out
 
     def step(self, state: WorldState, referee: RefereeState) -> dict[int, RobotAction]:
@@ -139,47 +157,46 @@ class Team:
             self._heading[rid] = a.command.heading_rad
         return actions
 
-    def _assign(self, ctx: TeamContext, play: PlaySpec, players: list) -> None:
+    def _assign(self, ctx: TeamContext, play: PlaySpec, players: list[RobotObservation]
+                ) -> None:
         n = len(players)
-        slots = list(play.slots[:n])
-        while len(slots) < n:
-            slots.append(f"supporter{len(slots)}")
-        defenders = sum(1 for s in slots if s.startswith("defender"))
+        slots = list(play.slots[:n])  # n <= MAX_FIELD_PLAYERS (checked in __init__)
+        defenders = sum(1 for s in slots if s.kind is RoleKind.DEFENDER)
         # One role object per slot computes the slot's spot (held roles keep their state).
-        by_slot = {key: role for key, role in self._roles.values()}
+        by_slot = {slot: role for slot, role in self._roles.values()}
         spots = []
-        for key in slots:
-            role = by_slot.get(key)
+        for slot in slots:
+            role = by_slot.get(slot)
             if role is None or (isinstance(role, Defender) and role.count != defenders):
-                role = _make_role(key, self.navigators[players[0].robot_id], defenders)
-                by_slot[key] = role
+                role = make_role(slot, self.navigators[players[0].robot_id], defenders)
+                by_slot[slot] = role
             spots.append(role.spot(ctx))
         costs = [[math.hypot(me.x_m - x, me.y_m - y) for x, y in spots] for me in players]
-        holder = ball_holder(ctx, players) if "attacker" in slots else None
+        holder = ball_holder(ctx, players) if Slot.ATTACKER in slots else None
         if holder is not None:
             # The robot that has the ball on its dribbler (a received pass) plays it.
-            costs[players.index(holder)][slots.index("attacker")] = -_HOLDER_BONUS_M
+            costs[players.index(holder)][slots.index(Slot.ATTACKER)] = -_HOLDER_BONUS_M
         current = []
         for me in players:
             held = self._roles.get(me.robot_id)
             current.append(slots.index(held[0]) if held is not None and held[0] in slots
                            else None)
         choice = assign_roles(costs, current, self.hysteresis_m)
-        new_roles: dict[int, tuple[str, Role]] = {}
+        new_roles: dict[int, tuple[Slot, Role]] = {}
         for me, j in zip(players, choice, strict=True):
-            key = slots[j]
+            slot = slots[j]
             held = self._roles.get(me.robot_id)
-            if held is not None and held[0] == key and (
+            if held is not None and held[0] is slot and (
                     not isinstance(held[1], Defender) or held[1].count == defenders):
                 new_roles[me.robot_id] = held
                 continue
             nav = self.navigators[me.robot_id]
-            role = by_slot.get(key)
+            role = by_slot.get(slot)
             if role is not None and role.nav is nav:
-                new_roles[me.robot_id] = (key, role)
+                new_roles[me.robot_id] = (slot, role)
             else:
-                new_roles[me.robot_id] = (key, _make_role(key, nav, defenders))
+                new_roles[me.robot_id] = (slot, make_role(slot, nav, defenders))
         self._roles = new_roles
 
 
-__all__ = ["Team"]
+__all__ = ["MAX_FIELD_PLAYERS", "Team", "make_role"]

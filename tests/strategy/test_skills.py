@@ -1,11 +1,13 @@
 """Trajectories, navigation geometry and the skills' ball model, without a simulator."""
 
+import dataclasses
 import math
 import random
 
 import numpy as np
 import pytest
 
+from strategy.legality import defense_boxes
 from strategy.navigation import FRAME_S, NavConfig, Navigator
 from strategy.skills import ball_speed_after, kick_speed_for
 from strategy.trajectory import (
@@ -97,6 +99,45 @@ def _forbidden_boxes(field, team: str, keeper: bool, grow_m: float) -> list[tupl
         out.append((min(x_in, side * hl * 2), max(x_in, side * hl * 2), -hw - grow_m,
                     hw + grow_m))
     return out
+
+
+def test_defense_boxes_are_the_areas_grown_on_their_field_sides_bit_for_bit():
+    # The navigator's boxes come from vision.field.DefenseArea (stretch moved by grow_m
+    # in world coordinates, 1 m behind the goal line); they must equal its former
+    # arithmetic on the field's numbers exactly, for any field, side, role and growth.
+    def arithmetic(field_, team, keeper, g):
+        if not field_.has_defense_areas:
+            return []
+        hl, d = field_.half_length_m, field_.defense_area_depth_m
+        hw = 0.5 * field_.defense_area_width_m
+        out = []
+        for side in (-1.0, 1.0):
+            if keeper and side == (-1.0 if team == "blue" else 1.0):
+                continue
+            if side < 0:
+                out.append((-hl - 1.0, -hl + d + g, -hw - g, hw + g))
+            else:
+                out.append((hl - d - g, hl + 1.0, -hw - g, hw + g))
+        return out
+
+    rng = random.Random(8)
+    fields = [Field.division_a(), Field.division_b(), Field.lab()]
+    for _ in range(3000):
+        length, width = rng.uniform(3.0, 14.0), rng.uniform(2.0, 10.0)
+        fields.append(dataclasses.replace(
+            Field.division_b(), length_m=length, width_m=width,
+            goal_width_m=min(1.0, 0.5 * width),
+            defense_area_width_m=rng.uniform(0.2, width),
+            defense_area_depth_m=rng.uniform(0.1, 0.5 * length - 0.01)))
+    for field_ in fields:
+        for team in ("blue", "yellow"):
+            for keeper in (False, True):
+                g = rng.uniform(0.0, 0.5)
+                assert defense_boxes(field_, team, keeper, g) == arithmetic(field_, team,
+                                                                           keeper, g)
+    nav = Navigator(FIELD, "yellow")
+    grow = nav.config.robot_radius_m + nav.config.defense_margin_m
+    assert nav.legal_target(3.5, 0.2) == (4.5 - 1.0 - grow - 1e-3, 0.2)  # out by the front
 
 
 @pytest.mark.parametrize("field_", [Field.division_b(), Field.division_a()])
