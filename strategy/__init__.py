@@ -7,7 +7,8 @@ per camera frame (robots and ball as seen) and the referee's
 ``MotionCommand`` plus kicker and dribbler). Modules: ``types`` (those
 boundaries and :class:`~strategy.types.RobotShape`, the team's own robot),
 ``worldmodel`` (filters on observations), ``trajectory``, ``navigation``,
-``skills``, ``roles``, ``plays``, ``team`` and ``referee`` (the automatic
+``skills``, ``legality`` (where a robot may go), ``roles``, ``plays``, ``team``
+and ``referee`` (the automatic
 referee's stage machine and rule detectors).
 
 What it may import (DESIGN.md §8): ``robot_ctrl``, ``vision`` (``vision.field``
