@@ -29,6 +29,57 @@ def _solve3(a: list[list[float]], b: list[float]) -> list[float]:
     return x
 
 
+def _symmetric_eigenvalues(a: list[list[float]]) -> tuple[float, float, float]:
+    """Eigenvalues of a symmetric 3×3 matrix, largest first (closed form, Smith 1961)."""
+    p1 = a[0][1] ** 2 + a[0][2] ** 2 + a[1][2] ** 2
+    if p1 == 0.0:
+        d = sorted((a[0][0], a[1][1], a[2][2]), reverse=True)
+        return (d[0], d[1], d[2])
+    q = (a[0][0] + a[1][1] + a[2][2]) / 3.0
+    p = math.sqrt(((a[0][0] - q) ** 2 + (a[1][1] - q) ** 2 + (a[2][2] - q) ** 2
+                   + 2.0 * p1) / 6.0)
+    b = [[(a[i][j] - (q if i == j else 0.0)) / p for j in range(3)] for i in range(3)]
+    det = (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
+           - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
+           + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]))
+    phi = math.acos(max(-1.0, min(1.0, det / 2.0))) / 3.0
+    e1 = q + 2.0 * p * math.cos(phi)
+    e3 = q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0)
+    return (e1, 3.0 * q - e1 - e3, e3)
+
+
+def condition_number(wheel_angles_deg: Sequence[float],
+                     wheel_distances_m: float | Sequence[float]) -> float:
+    """Condition number of eq. 1's ``D`` with its ω column divided by the mean R.
+
+    The ratio of the largest to the smallest singular value: how much eq. 2
+    (``v = D⁺ m``) can amplify a relative error of the wheel speeds. Scaling
+    the ω column by the mean R makes it independent of the robot's size
+    (rad/s against m/s). Butterfly and 3-wheel SSL layouts give 1.4–2.5;
+    ``inf`` when ``DᵀD`` is singular (the wheels cannot produce every body
+    velocity, e.g. all at one angle, or pairs on one line).
+    """
+    angles = [float(a) for a in wheel_angles_deg]
+    if isinstance(wheel_distances_m, (int, float)):
+        distances = [float(wheel_distances_m)] * len(angles)
+    else:
+        distances = [float(d) for d in wheel_distances_m]
+    if len(distances) != len(angles) or not angles:
+        raise ValueError(f"wheel_distances_m: needs {len(angles)} values")
+    if not all(math.isfinite(v) for v in (*angles, *distances)):
+        return math.inf
+    mean_r = sum(distances) / len(distances)
+    rows = []
+    for alpha_deg, r in zip(angles, distances, strict=True):
+        phi = math.radians(alpha_deg + 90.0)
+        rows.append((-math.sin(phi), math.cos(phi), r / mean_r))
+    dtd = [[sum(row[i] * row[j] for row in rows) for j in range(3)] for i in range(3)]
+    largest, _, smallest = _symmetric_eigenvalues(dtd)
+    if not largest > 0.0 or smallest <= 1e-12 * largest:
+        return math.inf
+    return math.sqrt(largest / smallest)
+
+
 class OmniKinematics:
     """Decomposition ``m = D v`` (eq. 1) and synthesis ``v = D⁺ m`` (eq. 2).
 
@@ -47,6 +98,8 @@ class OmniKinematics:
         angles = [float(a) for a in wheel_angles_deg]
         if len(angles) < 3:
             raise ValueError("wheel_angles_deg: needs at least 3 wheels")
+        if not all(math.isfinite(a) for a in angles):
+            raise ValueError(f"wheel_angles_deg: must be finite, got {tuple(angles)}")
         if isinstance(wheel_distances_m, (int, float)):
             distances = [float(wheel_distances_m)] * len(angles)
         else:

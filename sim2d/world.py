@@ -29,6 +29,7 @@ seed gives the same run bit for bit.
 from __future__ import annotations
 
 import math
+import numbers
 import pickle
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -49,7 +50,13 @@ from robot_ctrl.estimators import MODES
 from robot_ctrl.runtime import ControlLoop
 from sim2d import kernels
 from sim2d.actuators import actuate_ball
-from sim2d.ball import MAX_BALL_SPEED_MPS, BallParams, BallState
+from sim2d.ball import (
+    MAX_BALL_SPEED_MPS,
+    MAX_KICK_SPEED_MPS,
+    MAX_PLACED_BALL_SPEED_MPS,
+    BallParams,
+    BallState,
+)
 from sim2d.clock import (
     COMPASS_PERIOD_TICKS,
     CONTROL_PERIOD_TICKS,
@@ -76,6 +83,9 @@ from sim2d.sensors import (
     CompassParams,
     EncoderBank,
     EncoderParams,
+    Fault,
+    FaultInjector,
+    FaultyLink,
     GyroModel,
     GyroParams,
     counts_to_speed_mps,
@@ -84,6 +94,16 @@ from vision.field import TEAMS, Field
 
 _WALL_RADIUS_M = 0.005
 _COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
+_MAX_TICKS = 2**53
+"""Longest run: beyond 2⁵³ ticks (3.4e5 years) ``tick / 840`` is no longer exact."""
+
+
+def _finite_number(name: str, value: object) -> float:
+    """``value`` as a float; ValueError naming ``name`` unless it is a finite real number."""
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real)
+            or not math.isfinite(value)):
+        raise ValueError(f"{name}: must be a finite number, got {value!r}")
+    return float(value)
 
 
 @dataclass(frozen=True)
@@ -132,6 +152,7 @@ class _Robot:
                                 period_s=control_period_s)
         self.kick_speed_mps = 0.0
         self.dribbler_on = False
+        self.faults: FaultInjector | None = None  # World.inject_fault
 
 
 class World:
@@ -234,8 +255,7 @@ class World:
         if mode not in MODES:
             raise ValueError(f"mode: must be one of {', '.join(MODES)}, got {mode!r}")
         for name, value in (("x_m", x_m), ("y_m", y_m), ("theta_rad", theta_rad)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value)):
-                raise ValueError(f"{name}: must be finite, got {value!r}")
+            _finite_number(name, value)
         config = config if config is not None else ControllerConfig()
         spec = spec if spec is not None else SimRobotSpec()
         if perfect:
@@ -271,7 +291,13 @@ class World:
 
     def add_ball(self, x_m: float = 0.0, y_m: float = 0.0, vx_mps: float = 0.0,
                  vy_mps: float = 0.0) -> None:
-        """Place the ball (one per world), rolling with the given velocity."""
+        """Place the ball (one per world), rolling with the given velocity.
+
+        Raises ValueError (naming the argument) for a second ball, a number
+        that is not finite, a spot outside the walls or on a robot, or a speed
+        above :data:`~sim2d.ball.MAX_PLACED_BALL_SPEED_MPS` (10 m/s: faster
+        than any SSL robot kicks; the rules allow 6.5 m/s).
+        """
         if self._ball_body is not None:
             raise ValueError("add_ball: the world already has a ball")
         self._check_ball_spot(x_m, y_m, vx_mps, vy_mps)
@@ -291,10 +317,16 @@ class World:
 
     def _check_ball_spot(self, x_m: float, y_m: float, vx_mps: float, vy_mps: float) -> None:
         """Raise ValueError unless the ball can be at (x_m, y_m) with that velocity:
-        finite numbers, inside the walls, on no robot."""
+        finite numbers, at most ``MAX_PLACED_BALL_SPEED_MPS``, inside the walls, on
+        no robot."""
         for name, value in (("x_m", x_m), ("y_m", y_m), ("vx_mps", vx_mps), ("vy_mps", vy_mps)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value)):
-                raise ValueError(f"{name}: must be finite, got {value!r}")
+            _finite_number(name, value)
+        speed = math.hypot(vx_mps, vy_mps)
+        if speed > MAX_PLACED_BALL_SPEED_MPS:
+            raise ValueError(f"vx_mps, vy_mps: a ball at {speed:g} m/s is faster than any SSL "
+                             f"robot kicks (at most {MAX_PLACED_BALL_SPEED_MPS:g} m/s may be "
+                             f"placed; the rules allow {MAX_BALL_SPEED_MPS:g} m/s), got "
+                             f"({vx_mps!r}, {vy_mps!r})")
         radius = self.ball_params.radius_m
         if not self.field.contains(x_m, y_m, margin_m=radius):
             raise ValueError(f"x_m, y_m: ball at ({x_m}, {y_m}) is not inside the walls")
@@ -307,7 +339,8 @@ class World:
         """Move the existing ball (a referee's ball placement): it appears at
         (x_m, y_m) with the given velocity, rolling without slip.
 
-        Raises ValueError without a ball, outside the walls, or on a robot.
+        Raises ValueError without a ball, outside the walls, on a robot, for a
+        number that is not finite or a speed above 10 m/s (as :meth:`add_ball`).
         """
         body = self._ball_body
         if body is None:
@@ -337,8 +370,21 @@ class World:
         Returns:
             The part's handle, as listed by :attr:`periodic_parts`.
         """
+        for arg, value in (("period_ticks", period_ticks), ("offset_ticks", offset_ticks)):
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ValueError(f"{arg}: must be an integer number of 840 Hz ticks, "
+                                 f"got {value!r}")
+        if period_ticks < 1:
+            raise ValueError(f"period_ticks: must be >= 1, got {period_ticks!r}")
+        if not 0 <= offset_ticks < period_ticks:
+            raise ValueError(f"offset_ticks: must satisfy 0 <= offset_ticks < period_ticks = "
+                             f"{period_ticks}, got {offset_ticks!r}")
+        if not callable(callback):
+            raise ValueError(f"callback: must be callable, got {callback!r}")
         if name is None:
             name = getattr(callback, "__qualname__", None) or type(callback).__name__
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"name: must be a non-empty string, got {name!r}")
         part = self._scheduler.declare(name, period_ticks, offset_ticks)
         self._callbacks[part] = callback
         return part
@@ -348,7 +394,10 @@ class World:
     def _robot(self, team: str, robot_id: int) -> _Robot:
         if team not in TEAMS:
             raise ValueError(f"team: must be one of {TEAMS}, got {team!r}")
-        robot = self._by_key.get((team, robot_id))
+        try:
+            robot = self._by_key.get((team, robot_id))
+        except TypeError:  # an unhashable robot_id names no robot
+            robot = None
         if robot is None:
             raise ValueError(f"robot_id: no {team} robot {robot_id!r}")
         return robot
@@ -361,8 +410,8 @@ class World:
         robot = self._robot(team, robot_id)
         if not isinstance(command, MotionCommand):
             raise ValueError(f"command: must be a MotionCommand, got {type(command).__name__}")
-        if not all(math.isfinite(v) for v in (command.vx_mps, command.vy_mps,
-                                              command.heading_rad)):
+        if not all(not isinstance(v, bool) and isinstance(v, numbers.Real) and math.isfinite(v)
+                   for v in (command.vx_mps, command.vy_mps, command.heading_rad)):
             raise ValueError(f"command: must be finite, got {command}")
         robot.radio.command = command
 
@@ -370,13 +419,43 @@ class World:
         """Cut (or restore) a robot's radio; its watchdog then stops it."""
         self._robot(team, robot_id).radio.lost = bool(lost)
 
+    def inject_fault(self, team: str, robot_id: int, fault: Fault) -> None:
+        """Schedule a :class:`~sim2d.sensors.Fault` on a robot (before or while running).
+
+        It acts between the robot's sensor models and its controller, between
+        the radio and the robot (``radio_loss``) or on its body (``push``);
+        see :mod:`sim2d.sensors.faults`. Raises ValueError (naming the field)
+        for a fault that does not fit the robot or whose window is over.
+        """
+        robot = self._robot(team, robot_id)
+        injector = robot.faults or FaultInjector(
+            robot.config.robot.wheel_count, self._control.rate, self.seed,
+            (TEAMS.index(team), robot_id), robot.spec.chassis.radius_m)
+        injector.add(fault, now_tick=self.tick)
+        if robot.faults is None:
+            robot.faults = injector
+            robot.loop.link = FaultyLink(robot.radio, injector)
+
+    def robot_faults(self, team: str, robot_id: int) -> FaultInjector | None:
+        """The robot's fault injector (its faults and counters), None without faults."""
+        return self._robot(team, robot_id).faults
+
     def kick(self, team: str, robot_id: int, speed_mps: float) -> None:
         """Arm the kicker: a flat kick along the heading the next time the ball
-        is at the front (≤ 6.5 m/s; 0 disarms)."""
+        is at the front (0 disarms).
+
+        The ball leaves at no more than the rules' 6.5 m/s: a request between
+        6.5 and :data:`~sim2d.ball.MAX_KICK_SPEED_MPS` (10 m/s, the hardest
+        kick of any SSL kicker) is capped; a faster, negative or non-finite one
+        raises ValueError and leaves the kicker as it was.
+        """
         robot = self._robot(team, robot_id)
-        if not (math.isfinite(speed_mps) and speed_mps >= 0.0):
-            raise ValueError(f"speed_mps: must be finite and >= 0, got {speed_mps!r}")
-        robot.kick_speed_mps = min(float(speed_mps), MAX_BALL_SPEED_MPS)
+        speed = _finite_number("speed_mps", speed_mps)
+        if not 0.0 <= speed <= MAX_KICK_SPEED_MPS:
+            raise ValueError(f"speed_mps: must be within [0, {MAX_KICK_SPEED_MPS:g}] m/s (no "
+                             f"SSL kicker is faster; the ball is capped at "
+                             f"{MAX_BALL_SPEED_MPS:g} m/s), got {speed_mps!r}")
+        robot.kick_speed_mps = min(speed, MAX_BALL_SPEED_MPS)
 
     def dribble(self, team: str, robot_id: int, on: bool) -> None:
         """Switch the dribbler: while on, a ball at the front is held there."""
@@ -481,13 +560,18 @@ class World:
     def snapshot(self) -> bytes:
         """The complete state as bytes; :meth:`restore` gives an identical world back.
 
+        The bytes are the versioned format of :mod:`sim2d.snapshot` (header,
+        format version, SHA-256, pickled world), safe to save to disk.
         Everything attached to the world is part of its state: periodic
         callbacks must be picklable (module-level functions or methods of
-        picklable objects, not lambdas), and a camera writing video files
-        cannot be snapshot.
+        picklable objects, not lambdas), and, to be restored, registered with
+        :func:`sim2d.snapshot.allow`; a camera writing video files cannot be
+        snapshot.
         """
+        from sim2d.snapshot import dump_world
+
         try:
-            return pickle.dumps(self, protocol=pickle.HIGHEST_PROTOCOL)
+            return dump_world(self)
         except (pickle.PicklingError, TypeError, AttributeError) as exc:
             names = ", ".join(getattr(cb, "__qualname__", repr(cb))
                               for cb in self._callbacks.values())
@@ -496,11 +580,24 @@ class World:
 
     @staticmethod
     def restore(snapshot: bytes) -> World:
-        """A world in exactly the state a :meth:`snapshot` captured."""
-        world = pickle.loads(snapshot)
-        if not isinstance(world, World):
-            raise ValueError("snapshot: not a World snapshot")
-        return world
+        """A world in exactly the state a :meth:`snapshot` captured.
+
+        Accepts only what :meth:`snapshot` writes: the ``smallsize-world``
+        header, format version 1, the exact payload length and its SHA-256,
+        and a payload that names nothing but the classes a World holds
+        (:data:`sim2d.snapshot.SNAPSHOT_CLASSES`, plus what the application
+        registered with :func:`sim2d.snapshot.allow`). It is safe on bytes
+        from an untrusted source: the payload is read by a restricted
+        unpickler that refuses every other global (``os.system``,
+        ``builtins.eval``, ...) before importing it and calls nothing but the
+        listed classes' constructors, so a crafted file cannot run code (see
+        :mod:`sim2d.snapshot`). A bare pickle (the format before version 1), a
+        foreign, truncated or corrupted file raises ValueError (``snapshot:
+        ...``) saying which.
+        """
+        from sim2d.snapshot import load_world
+
+        return load_world(snapshot, World)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
@@ -525,18 +622,27 @@ class World:
 
     def run_for(self, seconds: float) -> None:
         """Advance by ``seconds`` of simulated time (rounded to whole ticks)."""
-        if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds >= 0):
+        if (isinstance(seconds, bool) or not isinstance(seconds, numbers.Real)
+                or not math.isfinite(seconds) or seconds < 0):
             raise ValueError(f"seconds: must be finite and >= 0, got {seconds!r}")
+        if seconds > _MAX_TICKS * DT_S:
+            raise ValueError(f"seconds: must be at most {_MAX_TICKS * DT_S:.3g} s (2⁵³ ticks), "
+                             f"got {seconds!r}")
         self.step(ticks_for(seconds))
 
     def run_until(self, tick: int) -> None:
-        """Advance until the clock reads ``tick``."""
+        """Advance until the clock reads ``tick`` (nothing if it already has)."""
+        if (isinstance(tick, bool) or not isinstance(tick, numbers.Real)
+                or not math.isfinite(tick) or abs(tick) > _MAX_TICKS):
+            raise ValueError(f"tick: must be a finite tick count of at most 2⁵³, got {tick!r}")
         self.step(max(0, int(tick) - self.tick))
 
     def step(self, ticks: int = 1) -> None:
         """Advance by ``ticks`` base ticks (1/840 s each)."""
         if isinstance(ticks, bool) or not isinstance(ticks, (int, np.integer)) or ticks < 0:
             raise ValueError(f"ticks: must be an integer >= 0, got {ticks!r}")
+        if ticks > _MAX_TICKS:
+            raise ValueError(f"ticks: must be at most 2⁵³, got {ticks!r}")
         self._ensure_started()
         for _ in range(int(ticks)):
             self._tick_once()
@@ -706,7 +812,14 @@ class World:
         for r in self._robots:
             i = r.index
             c = compass_l[i] if compass_l is not None else None
-            r.hardware.sample = SensorSample(tuple(speeds_l[i]), gyro_l[i], c)
+            sample = SensorSample(tuple(speeds_l[i]), gyro_l[i], c)
+            if r.faults is not None:  # sensor faults (logged as received), radio, pushes
+                sample = r.faults.sample(k, sample)
+                speeds[i], gyro[i] = sample.wheel_speeds_mps, sample.gyro_rad_s
+                if compass_l is not None:
+                    compass_l[i] = sample.compass_rad
+                r.faults.push_velocity(k, self._bodyv[i], r.body.mass, r.body.moment)
+            r.hardware.sample = sample
             out = r.loop.step_once(now_s)
             self._voltage[i] = out.voltages_v
             if logging:

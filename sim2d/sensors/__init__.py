@@ -1,5 +1,9 @@
 """Simulated robot sensors: wheel encoders, yaw gyro, digital compass, and the Allan deviation.
 
+Fault injection (:mod:`sim2d.sensors.faults`) sits between these models and
+the robot's controller: scheduled, seeded compass, gyro, encoder, radio,
+collision and camera faults.
+
 The Allan deviation (:mod:`sim2d.sensors.allan`) is the statistic the gyro's
 noise parameters are defined by and checked against.
 
@@ -11,13 +15,19 @@ random, its own ``numpy.random.Generator``.
 from sim2d.sensors.allan import allan_deviation
 from sim2d.sensors.compass import CompassModel, CompassParams
 from sim2d.sensors.encoders import EncoderBank, EncoderParams, counts_to_speed_mps
+from sim2d.sensors.faults import FAULT_KINDS, CameraFrameLoss, Fault, FaultInjector, FaultyLink
 from sim2d.sensors.gyro import GyroModel, GyroParams
 
 __all__ = [
+    "FAULT_KINDS",
+    "CameraFrameLoss",
     "CompassModel",
     "CompassParams",
     "EncoderBank",
     "EncoderParams",
+    "Fault",
+    "FaultInjector",
+    "FaultyLink",
     "GyroModel",
     "GyroParams",
     "allan_deviation",

@@ -63,7 +63,9 @@ def test_non_default_values_round_trip_exactly() -> None:
                   sensors=replace(base.sensors, gyro=replace(base.sensors.gyro,
                                                              saturation_rad_s=math.inf,
                                                              scale_factor_error_std=0.1 / 3)),
-                  camera=replace(base.camera, dist_coeffs=(), width_px=1280,
+                  # 5 coefficients: the camera's calibration refuses any other count
+                  camera=replace(base.camera, dist_coeffs=(-0.1, 0.01, 0.0, 0.0, 1.0 / 3.0),
+                                 width_px=1280,
                                  camera_xyz_m=(0.1, -0.2, 10.0 / 3.0)))
     assert sim_config_from_toml(sim_config_to_toml(cfg)) == cfg
 
