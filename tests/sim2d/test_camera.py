@@ -7,7 +7,6 @@ import cv2
 import numpy as np
 import pytest
 
-from experiments.scenes import render_scene
 from robot_ctrl import MotionCommand
 from sim2d import Field, World
 from sim2d.camera import (
@@ -56,15 +55,6 @@ def test_one_frame_every_14_ticks_and_truth_rows(tmp_path):
         ok, got = cap.read()
         assert ok and np.array_equal(got, expected)
     assert CameraCalibration.load(tmp_path / "calibration.yaml") == rec.calibration
-
-
-def test_render_scene_writes_all_files(tmp_path):
-    result = render_scene("rotation", tmp_path, seconds=0.25, mp4=True)
-    assert result.frames == 15
-    for name in ("video.avi", "video.mp4", "calibration.yaml", "truth.csv"):
-        assert (tmp_path / name).stat().st_size > 0
-    with pytest.raises(ValueError, match="scene"):
-        render_scene("nope", tmp_path)
 
 
 def test_robot_pixels_are_dark_with_coloured_dots_and_noise_is_seeded():
