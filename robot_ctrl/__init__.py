@@ -8,6 +8,7 @@ this project.
 """
 
 from robot_ctrl.angles import angle_diff, unwrap_step, wrap
+from robot_ctrl.config_file import config_from_toml, config_to_toml, load_config
 from robot_ctrl.controller import HeadingController
 from robot_ctrl.estimators import MODES, HeadingEstimator, make_estimator
 from robot_ctrl.kinematics import OmniKinematics
@@ -16,9 +17,6 @@ from robot_ctrl.params import (
     ControllerGains,
     EstimatorConfig,
     RobotParams,
-    config_from_toml,
-    config_to_toml,
-    load_config,
 )
 from robot_ctrl.pid import PID
 from robot_ctrl.types import MotionCommand, Pose2D, SensorSample, WheelCommand

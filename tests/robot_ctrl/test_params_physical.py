@@ -9,15 +9,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robot_ctrl import ControllerConfig, ControllerGains, OmniKinematics, RobotParams
+from robot_ctrl.config_file import config_from_toml, config_to_toml
 from robot_ctrl.kinematics import condition_number
-from robot_ctrl.params import (
-    LIMITS,
-    MAX_CONDITION_NUMBER,
-    check_config,
-    config_from_toml,
-    config_to_toml,
-    describe_limits,
-)
+from robot_ctrl.limits import LIMITS, MAX_CONDITION_NUMBER, check_config, describe_limits
 
 SECTIONS = {"robot": RobotParams, "estimator": type(ControllerConfig().estimator),
             "gains": ControllerGains}
