@@ -24,6 +24,14 @@ the ball feels the carpet, and pymunk integrates the bodies and resolves
 contacts. Every first contact of two bodies becomes an :class:`Event`.
 Event times are ``tick / 840``; nothing reads the wall clock, and the same
 seed gives the same run bit for bit.
+
+Why one file of ≈ 900 lines: :class:`World` is the one scripting API, and its
+public methods (setup, commands, queries, snapshots) and its tick engine
+(start-up layout, one tick, controllers, ball actuators, contact events) read
+and write the same private state; cutting them into mixins would scatter that
+state and widen the set of classes a snapshot must name
+(:mod:`sim2d.snapshot`). What stands on its own lives elsewhere: sensor
+models, fault injection, physics kernels, snapshots, the clock.
 """
 
 from __future__ import annotations
