@@ -409,11 +409,12 @@ def calibration_toml(cal: KinematicCalibration) -> str:
 
 
 def write_calibration(cal: KinematicCalibration, path: str | Path) -> Path:
-    """Write :func:`calibration_toml` to ``path`` (folders created); returns the path."""
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(calibration_toml(cal), encoding="utf-8")
-    return out
+    """Write :func:`calibration_toml` to ``path`` (folders created) atomically — a temporary
+    beside it, renamed when complete (:func:`experiments.outputs.write_text`); returns the
+    path."""
+    from experiments.outputs import write_text
+
+    return write_text(path, calibration_toml(cal))
 
 
 # ----------------------------------------------------------------- simulator truth

@@ -372,13 +372,20 @@ class MatchVideo:
 
 def render_log(log_path: str | Path, video_path: str | Path, field_: Field, every: int = 2,
                title: str = "") -> int:
-    """Replay a frame log as a top-view video; returns the number of frames written."""
-    video = MatchVideo(video_path, field_, every=every, title=title)
-    try:
-        for record in read_log(log_path):
-            video.write(record)
-    finally:
-        video.close()
+    """Replay a frame log as a top-view video; returns the number of frames written.
+
+    The video is encoded beside ``video_path`` and renamed onto it when complete
+    (:class:`experiments.outputs.OutputSet`); ``video_path`` must not be the log."""
+    from experiments.outputs import OutputSet
+
+    with OutputSet(inputs=(log_path,), force=True) as outputs:
+        video = MatchVideo(outputs.file(video_path, "video_path"), field_, every=every,
+                           title=title)
+        try:
+            for record in read_log(log_path):
+                video.write(record)
+        finally:
+            video.close()
     return video.frames
 
 

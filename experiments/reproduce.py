@@ -30,7 +30,6 @@ import os
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -41,6 +40,7 @@ from experiments.compass_cal import CompassCalibration, swing_compass
 from experiments.figures import write_figures
 from experiments.kinematics_cal import KinematicCalibration, calibrate_kinematics
 from experiments.lab import DEFAULT_LAB, Lab
+from experiments.outputs import OutputSet, pool_map
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
 from experiments.slip import SlipTrial, run_slip_trial
@@ -208,17 +208,9 @@ def _specs(cfg: ReproduceConfig, cals: dict[int, RobotCalibrations] | None
 
 
 def _map(cfg: ReproduceConfig, func, items: list, bar: tqdm) -> list:
-    results: list = []
-    if cfg.jobs <= 1:
-        for item in items:
-            results.append(func(item))
-            bar.update(1)
-    else:
-        with ProcessPoolExecutor(max_workers=cfg.jobs) as pool:
-            for result in pool.map(func, items, chunksize=1):
-                results.append(result)
-                bar.update(1)
-    return results
+    """``func`` over ``items`` in ``min(cfg.jobs, len(items))`` worker processes (workers
+    ignore Ctrl-C; an interrupt stops them, :func:`experiments.outputs.pool_map`)."""
+    return pool_map(func, items, cfg.jobs, on_result=lambda _: bar.update(1))
 
 
 def run_all(cfg: ReproduceConfig, progress: bool = True
@@ -445,17 +437,30 @@ class ReproduceOutput:
                              format_sweep_table(self.sweep)))
 
 
+OUTPUT_NAMES: tuple[str, ...] = (
+    "results.json", "calibration.json", "rotation_trials.csv", "slip_trials.csv",
+    *(f"straight_{m}.csv" for m in STRAIGHT_SLIP_MODES), "table1.png", "straight.png",
+    "slip.png", "sweep_k.json", "sweep_k.png")
+"""The files of a reproduce run in ``out_dir``."""
+
+
 def reproduce(cfg: ReproduceConfig, progress: bool = True) -> ReproduceOutput:
-    """Run everything, write results.json, calibration.json, CSVs and PNG figures."""
+    """Run everything, write results.json, calibration.json, CSVs and PNG figures.
+
+    The files are written into a staging folder inside ``cfg.out_dir`` and replace the old
+    ones together once all are written (:class:`experiments.outputs.OutputSet`); an error or
+    an interrupt leaves the old files as they were."""
     t0 = time.perf_counter()
     results, cals, sweep = run_all(cfg, progress)
     doc = build_results(cfg, results, time.perf_counter() - t0)
     cal_doc = calibration_document(cals)
-    write_outputs(cfg, results, doc)
-    (cfg.out_dir / "calibration.json").write_text(
-        json.dumps(json_safe(cal_doc), indent=2, allow_nan=False), encoding="utf-8")
-    write_figures(doc, results, cfg.out_dir)
-    write_sweep_outputs(sweep, cfg.out_dir)
+    with OutputSet() as outputs:
+        stage = outputs.folder(cfg.out_dir, "--out", names=OUTPUT_NAMES)
+        write_outputs(replace(cfg, out_dir=stage), results, doc)
+        (stage / "calibration.json").write_text(
+            json.dumps(json_safe(cal_doc), indent=2, allow_nan=False), encoding="utf-8")
+        write_figures(doc, results, stage)
+        write_sweep_outputs(sweep, stage)
     return ReproduceOutput(doc, cal_doc, sweep)
 
 

@@ -103,7 +103,7 @@ def run_rotation_trial(target_deg: float, mode: str, seed: int, vision: bool = F
     start = world.robot_controller("blue", 0).heading_unwrapped_rad
     world.command("blue", 0, MotionCommand(0.0, 0.0, turn_target_rad(start, target_deg),
                                            heading_unwrapped=True))
-    world.run_for(0.5 + math.radians(target_deg) / world.robot_controller(
+    world.run_for(0.5 + abs(math.radians(target_deg)) / world.robot_controller(
         "blue", 0).params.max_yaw_rate_rad_s)
     settle_time = settle(world, "blue", 0)
     after = rig.measure("blue", 0, MEASURE_S)

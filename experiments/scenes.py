@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from experiments.outputs import OutputSet
 from robot_ctrl import MotionCommand
 from sim2d import Field, World
 from sim2d.camera import CameraParams, CameraRecorder
@@ -149,9 +150,19 @@ class RenderResult:
     seconds: float
 
 
+RENDER_FILES: tuple[str, ...] = ("video.avi", "video.mp4", "calibration.yaml", "truth.csv")
+"""What :func:`render_scene` writes into its folder."""
+
+
 def render_scene(name: str, out_dir: str | Path, seed: int = 1, seconds: float | None = None,
                  camera: CameraParams | None = None, mp4: bool = True) -> RenderResult:
-    """Run a scene with the camera recording: video.avi, video.mp4, calibration.yaml, truth.csv."""
+    """Run a scene with the camera recording: video.avi, video.mp4, calibration.yaml, truth.csv.
+
+    The files are recorded into a staging folder inside ``out_dir`` and replace the old
+    ones together only when all are complete (:class:`experiments.outputs.OutputSet`); on an
+    error or an interrupt the old files stay as they were and the staging folder is removed.
+    Raises :class:`experiments.outputs.OutputError` for an ``out_dir`` that cannot be used.
+    """
     scene = SCENES.get(name)
     if scene is None:
         raise ValueError(f"scene: unknown {name!r}; choose from {', '.join(SCENES)}")
@@ -159,14 +170,16 @@ def render_scene(name: str, out_dir: str | Path, seed: int = 1, seconds: float |
     if not (math.isfinite(length) and length > 0):
         raise ValueError(f"seconds: must be > 0, got {length!r}")
     world = scene.build(seed)
-    recorder = CameraRecorder(world, camera, out_dir=out_dir, seed=seed, mp4=mp4)
-    try:
-        if not world.robots():
-            # Nothing to simulate: the camera still looks at the floor.
-            for _ in range(round(length * recorder.params.fps)):
-                recorder.capture(world)
-        else:
-            world.run_for(length)
-    finally:
-        recorder.close()
+    with OutputSet() as outputs:
+        stage = outputs.folder(out_dir, "--out", names=RENDER_FILES)
+        recorder = CameraRecorder(world, camera, out_dir=stage, seed=seed, mp4=mp4)
+        try:
+            if not world.robots():
+                # Nothing to simulate: the camera still looks at the floor.
+                for _ in range(round(length * recorder.params.fps)):
+                    recorder.capture(world)
+            else:
+                world.run_for(length)
+        finally:
+            recorder.close()
     return RenderResult(Path(out_dir), recorder.frames, length)

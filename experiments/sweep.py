@@ -686,9 +686,16 @@ def write_sweep_figure(result: SweepResult, path: Path) -> None:
 
 
 def write_sweep_outputs(result: SweepResult, out_dir: Path) -> tuple[Path, Path]:
-    """Write ``out_dir``/sweep_k.json and sweep_k.png; returns their paths."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    json_path, png_path = out_dir / "sweep_k.json", out_dir / "sweep_k.png"
-    json_path.write_text(json.dumps(sweep_document(result), indent=2), encoding="utf-8")
-    write_sweep_figure(result, png_path)
-    return json_path, png_path
+    """Write ``out_dir``/sweep_k.json and sweep_k.png; returns their paths.
+
+    Both are written beside their targets first and replace the old files together
+    (:class:`experiments.outputs.OutputSet`); on an error or an interrupt neither is."""
+    from experiments.outputs import OutputSet
+
+    out_dir = Path(out_dir)
+    with OutputSet() as outputs:
+        stage = outputs.folder(out_dir, "--out", names=("sweep_k.json", "sweep_k.png"))
+        (stage / "sweep_k.json").write_text(json.dumps(sweep_document(result), indent=2),
+                                            encoding="utf-8")
+        write_sweep_figure(result, stage / "sweep_k.png")
+    return out_dir / "sweep_k.json", out_dir / "sweep_k.png"

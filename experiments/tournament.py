@@ -11,10 +11,10 @@ import math
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from experiments.match import MatchConfig, MatchResult, json_float, run_match
+from experiments.outputs import pool_map
 from vision.field import TEAMS
 
 
@@ -161,19 +161,13 @@ def run_tournament(cfg: TournamentConfig, progress: bool = False) -> TournamentR
         from tqdm import tqdm
 
         bar = tqdm(total=len(configs), desc="matches", unit="match", file=sys.stderr)
-    results: list[MatchResult] = []
+    def done(_: MatchResult) -> None:
+        if bar is not None:
+            bar.update(1)
+
     try:
-        if cfg.jobs <= 1 or len(configs) == 1:
-            for c in configs:
-                results.append(run_match(c))
-                if bar is not None:
-                    bar.update(1)
-        else:
-            with ProcessPoolExecutor(max_workers=min(cfg.jobs, len(configs))) as pool:
-                for r in pool.map(_play, configs, chunksize=1):
-                    results.append(r)
-                    if bar is not None:
-                        bar.update(1)
+        # min(jobs, matches) workers that ignore Ctrl-C; an interrupt stops them.
+        results = pool_map(_play, configs, cfg.jobs, on_result=done)
     finally:
         if bar is not None:
             bar.close()

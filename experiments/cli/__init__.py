@@ -12,7 +12,14 @@ thin and call library functions:
 * :mod:`.vision` — ``vision calibrate|detect|track|evaluate``
 * :mod:`.config` — ``config dump|check``
 
-Exit codes: 0 success, 2 bad input or output (one line on stderr).
+Exit codes: 0 success, 2 bad input or output (one line on stderr,
+``smallsize CMD: --flag: reason``; usage errors too), 130 interrupted (Ctrl-C or
+SIGTERM: workers stopped, temporaries removed, earlier files intact, one line
+``smallsize CMD: interrupted; nothing written`` or ``...; kept A, B``).
+
+Every file is written through :mod:`experiments.outputs` (temporary beside the
+target, renamed on success; inputs never overwritten; existing user-named files
+only with ``--force``).
 """
 
 from __future__ import annotations
@@ -21,13 +28,16 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from experiments import __version__
+from experiments import __version__, outputs
 from experiments.cli import bench, calibrate, config, match, measure, reproduce, sim, vision
+from experiments.cli.common import Parser
+
+EXIT_INTERRUPTED = 130
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``smallsize`` (each group registers itself)."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="smallsize",
         description="RoboCup SSL heading control, simulation and vision toolkit.")
     parser.add_argument("--version", action="version", version=f"smallsize {__version__}")
@@ -44,16 +54,49 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_name(parser: argparse.ArgumentParser, func: object) -> str:
+    """``"sim render"`` for the handler ``func`` (found in the parser tree)."""
+    stack = [parser]
+    while stack:
+        p = stack.pop()
+        if p._defaults.get("func") is func:
+            return p.prog.removeprefix("smallsize").strip()
+        for action in p._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                stack.extend(action.choices.values())
+    return ""
+
+
+def _interrupted(name: str | None) -> int:
+    kept = outputs.committed()
+    what = "nothing written" if not kept else "kept " + ", ".join(str(p) for p in kept)
+    print(f"smallsize{f' {name}' if name else ''}: interrupted; {what}", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``smallsize`` console script."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    func = getattr(args, "func", None)
-    if func is None:
-        # A group without its subcommand: show that group's help.
-        parser.parse_args([*(argv if argv is not None else sys.argv[1:]), "--help"])
-        return 2
-    return int(func(args))
+    """Entry point of the ``smallsize`` console script.
+
+    SIGTERM takes the path of Ctrl-C: the command's outputs are discarded (files it had
+    already committed are kept), one line goes to stderr, and the status is 130.
+    """
+    undo = outputs.terminate_on_sigterm()
+    name: str | None = None
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        func = getattr(args, "func", None)
+        if func is None:
+            # A group without its subcommand: show that group's help.
+            parser.parse_args([*(argv if argv is not None else sys.argv[1:]), "--help"])
+            return 2
+        name = _command_name(parser, func)
+        outputs.reset_committed()
+        return int(func(args))
+    except KeyboardInterrupt:
+        return _interrupted(name)
+    finally:
+        undo()
 
 
 if __name__ == "__main__":

@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
+from pathlib import Path
 from typing import Any
+
+from experiments.cli.common import add_force, fail, seed
 
 DEFAULT_OUT = "out/kinematics/robot.toml"
 
@@ -21,8 +23,12 @@ def register(sub: Any) -> None:
                     "place both ways, forward/back, sideways), fit r and R by least squares "
                     "from its encoder counts against the vision poses, and write the robot "
                     "configuration with the fitted values.")
-    cal.add_argument("--seed", type=int, default=1, help="the simulated robot (build, sensors)")
-    cal.add_argument("--out", default=DEFAULT_OUT, help=f"TOML to write (default {DEFAULT_OUT})")
+    cal.add_argument("--seed", type=seed, default=1,
+                     help="the simulated robot (build, sensors), 0 <= N < 2**63 (default 1)")
+    cal.add_argument("--out", default=None,
+                     help=f"TOML to write (default {DEFAULT_OUT}, replaced on every run; a file "
+                          "named here is not replaced without --force)")
+    add_force(cal)
     cal.add_argument("--config", help="start from this robot TOML (default: nominal values)")
     cal.add_argument("--sim", metavar="SIM.toml",
                      help="simulator configuration (TOML): the robot as built, sensors, camera")
@@ -50,18 +56,24 @@ def _cmd_calibrate_kinematics(args: argparse.Namespace) -> int:
         write_calibration,
     )
     from experiments.lab import Lab
+    from experiments.outputs import OutputError, OutputSet
 
+    out = args.out if args.out is not None else DEFAULT_OUT
+    outputs = OutputSet(inputs=(args.config, args.sim), force=args.force or args.out is None)
     try:
         lab = Lab.from_files(args.sim, args.config)
         base = lab.robot
-        started = time.perf_counter()
-        cal = calibrate_kinematics(args.seed, base, lab=lab)
-        wall_s = time.perf_counter() - started
-        path = write_calibration(cal, args.out)
-        verification = verify_calibration(cal) if args.verify else None
-    except (ValueError, OSError) as exc:
-        print(f"smallsize calibrate-kinematics: {exc}", file=sys.stderr)
-        return 2
+        tmp = outputs.file(out, "--out")  # checked before the drive, renamed after it
+        with outputs:
+            started = time.perf_counter()
+            cal = calibrate_kinematics(args.seed, base, lab=lab)
+            wall_s = time.perf_counter() - started
+            write_calibration(cal, tmp)
+            verification = verify_calibration(cal) if args.verify else None
+    except (ValueError, OSError, OutputError) as exc:
+        outputs.discard()
+        return fail("calibrate-kinematics", exc)
+    path = Path(out)
     true_r, true_big_r = effective_kinematics(simulated_build(args.seed, cal.nominal, lab=lab))
     fit = cal.fit
     nominal_r = cal.nominal.wheel_radius_m

@@ -5,13 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 
-from experiments.cli.common import write_text_output
+from experiments.cli.common import add_force, write_text_output
 
 
 def _cmd_config_dump(args: argparse.Namespace) -> int:
     from robot_ctrl import ControllerConfig, config_to_toml
 
-    return write_text_output(config_to_toml(ControllerConfig()), args.out, "config dump")
+    return write_text_output(config_to_toml(ControllerConfig()), args.out, "config dump",
+                             force=args.force)
 
 
 def _cmd_config_check(args: argparse.Namespace) -> int:
@@ -34,7 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     config = sub.add_parser("config", help="robot controller configuration (TOML)")
     config_sub = config.add_subparsers(dest="config_command", metavar="ACTION")
     dump = config_sub.add_parser("dump", help="write the default configuration as TOML")
-    dump.add_argument("--out", help="file to write (default: stdout)")
+    dump.add_argument("--out", help="file to write (default: stdout; an existing file is "
+                      "kept unless --force)")
+    add_force(dump)
     dump.set_defaults(func=_cmd_config_dump)
     check = config_sub.add_parser("check", help="validate a configuration file")
     check.add_argument("file")

@@ -11,7 +11,9 @@ Registered into the ``smallsize`` parser by :func:`register` (called from
     smallsize bench match [--json] [--profile]
 
 Bad values exit with code 2 and a message on stderr; so do output paths
-(``--json``, ``--log``, ``--video``) that cannot be written, before anything runs.
+(``--json``, ``--log``, ``--video``) that cannot be written or exist (without
+``--force``), before anything runs. The outputs are written beside their targets and
+replace them together after the match (:mod:`experiments.outputs`).
 The handlers check the arguments and call :mod:`experiments.match`,
 :mod:`experiments.tournament` and :mod:`experiments.match_bench`.
 """
@@ -23,9 +25,25 @@ import json
 import math
 import os
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from experiments.cli.common import (
+    MAX_JOBS,
+    MAX_MATCHES,
+    MAX_REPEATS,
+    ONE_DAY_S,
+    add_allow_long,
+    add_force,
+    bounded_int,
+    check_count,
+    check_duration,
+    check_jobs,
+    check_seed_span,
+    finite_float,
+    seed,
+)
 from robot_ctrl.estimators import MODES
 
 if TYPE_CHECKING:
@@ -43,8 +61,9 @@ def _fail(command: str, message: str) -> int:
 
 def _check_common(args: argparse.Namespace) -> str | None:
     """A message for a bad duration or seed, else None."""
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        return f"--duration: must be a number of seconds > 0, got {args.duration:g}"
+    message = check_duration(args.duration, "--duration", args.allow_long)
+    if message:
+        return message
     if args.seed < 0:
         return f"--seed: must be >= 0, got {args.seed}"
     return None
@@ -81,46 +100,13 @@ def format_match(result: MatchResult) -> str:
     return "\n".join(lines)
 
 
-def _unwritable(option: str, path: str) -> str | None:
-    """Why ``path`` cannot be written (``option`` names it in the message), or None.
-
-    Checked before a match runs, so that a bad path fails at once and not after
-    the match: the path must not be a folder and, if it exists, be writable;
-    otherwise its nearest existing ancestor must be a writable folder (the
-    missing folders are created when the file is written)."""
-    out = Path(path)
-    if out.is_dir():
-        return f"{option}: {path} is a folder, not a file"
-    if out.exists():
-        return None if os.access(out, os.W_OK) else f"{option}: cannot write {path}"
-    parent = out.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not parent.is_dir():
-        return f"{option}: cannot create {path}: {parent} is not a folder"
-    if not os.access(parent, os.W_OK | os.X_OK):
-        return f"{option}: cannot create {path}: {parent} is not writable"
-    return None
-
-
-def _check_outputs(*options: tuple[str, str | None]) -> str | None:
-    """The first problem with the (option, path) outputs given, or None."""
-    for option, path in options:
-        if path:
-            message = _unwritable(option, path)
-            if message:
-                return message
-    return None
-
-
-def _write_json(path: str, doc: dict) -> None:
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n", encoding="utf-8")
+def _json_text(doc: dict) -> str:
+    return json.dumps(doc, indent=1, allow_nan=False) + "\n"
 
 
 def _cmd_match(args: argparse.Namespace) -> int:
     from experiments import match
+    from experiments.outputs import OutputError, OutputSet
 
     message = _check_common(args)
     if message:
@@ -135,23 +121,33 @@ def _cmd_match(args: argparse.Namespace) -> int:
         return _fail("match", str(exc))
     if args.video and not args.video.lower().endswith(".mp4"):
         return _fail("match", f"--video: must be an .mp4 file, got {args.video!r}")
-    message = _check_outputs(("--json", args.json), ("--log", args.log),
-                             ("--video", args.video))
-    if message:
-        return _fail("match", message)
+    outputs = OutputSet(force=args.force)
     try:
-        result = match.run_match(cfg, progress=sys.stderr.isatty())
-    except (OSError, ValueError) as exc:
+        # Checked (and their temporaries named) before the match runs; renamed after it.
+        json_tmp = outputs.file(args.json, "--json") if args.json else None
+        video_tmp = outputs.file(args.video, "--video") if args.video else None
+        log_tmp = outputs.file(args.log, "--log") if args.log else None
+    except OutputError as exc:
+        outputs.discard()
         return _fail("match", str(exc))
+    with outputs:
+        try:
+            result = match.run_match(replace(cfg, video=video_tmp, log=log_tmp),
+                                     progress=sys.stderr.isatty())
+            if json_tmp is not None:
+                json_tmp.write_text(_json_text(result.to_json()), encoding="utf-8")
+        except (OSError, ValueError) as exc:
+            outputs.discard()
+            return _fail("match", str(exc))
+        try:
+            outputs.commit()
+        except (OSError, OutputError) as exc:
+            return _fail("match", str(exc))
     print(format_match(result))
     if result.rejected_actions:
         print(f"warning: the simulator refused {result.rejected_actions} robot action(s)",
               file=sys.stderr)
     if args.json:
-        try:
-            _write_json(args.json, result.to_json())
-        except OSError as exc:
-            return _fail("match", f"--json: {exc}")
         print(f"wrote {args.json}")
     for what, path in (("video", args.video), ("log", args.log)):
         if path:
@@ -184,32 +180,42 @@ def format_tournament(result: TournamentResult) -> str:
 
 def _cmd_tournament(args: argparse.Namespace) -> int:
     from experiments import tournament
+    from experiments.outputs import OutputError, OutputSet
 
     message = _check_common(args)
     if message:
         return _fail("tournament", message)
-    if args.matches < 1:
-        return _fail("tournament", f"--matches: must be >= 1, got {args.matches}")
+    message = (check_count(args.matches, "--matches", MAX_MATCHES)
+               or check_seed_span(args.seed, args.matches, "--matches"))
+    if message:
+        return _fail("tournament", message)
     jobs = args.jobs if args.jobs is not None else max(1, min(args.matches,
                                                               os.cpu_count() or 1))
-    if jobs < 1:
-        return _fail("tournament", f"--jobs: must be >= 1, got {jobs}")
+    message = check_jobs(jobs)
+    if message:
+        return _fail("tournament", message)
     try:
         cfg = tournament.TournamentConfig(matches=args.matches, blue_mode=args.blue,
                                           yellow_mode=args.yellow, duration_s=args.duration,
                                           seed=args.seed, jobs=jobs)
     except ValueError as exc:
         return _fail("tournament", str(exc))
-    message = _check_outputs(("--json", args.json))
-    if message:
-        return _fail("tournament", message)
-    result = tournament.run_tournament(cfg, progress=sys.stderr.isatty())
+    outputs = OutputSet(force=args.force)
+    try:
+        json_tmp = outputs.file(args.json, "--json") if args.json else None
+    except OutputError as exc:
+        outputs.discard()
+        return _fail("tournament", str(exc))
+    with outputs:
+        result = tournament.run_tournament(cfg, progress=sys.stderr.isatty())
+        if json_tmp is not None:
+            json_tmp.write_text(_json_text(result.to_json()), encoding="utf-8")
+        try:
+            outputs.commit()
+        except (OSError, OutputError) as exc:
+            return _fail("tournament", str(exc))
     print(format_tournament(result))
     if args.json:
-        try:
-            _write_json(args.json, result.to_json())
-        except OSError as exc:
-            return _fail("tournament", f"--json: {exc}")
         print(f"wrote {args.json}")
     return 0
 
@@ -217,11 +223,12 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
 def _cmd_bench_match(args: argparse.Namespace) -> int:
     from experiments.match_bench import measure_match, profile_match, warm_up
 
+    message = check_duration(args.duration, "--duration", args.allow_long)
+    if message:
+        return _fail("bench match", message)
     if args.profile:
         print(profile_match(args.duration))
         return 0
-    if not (math.isfinite(args.duration) and args.duration > 0) or args.repeats < 1:
-        return _fail("bench match", "--duration must be > 0 and --repeats >= 1")
     warm_up()
     timings = [measure_match(args.duration, seed=1 + k) for k in range(args.repeats)]
     wall = sorted(t.rtf_wall for t in timings)[len(timings) // 2]
@@ -254,37 +261,50 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
                     "shot-direction error per team.")
     match.add_argument("--division", choices=_DIVISIONS, default="B",
                        help="B: 9 × 6 m, 6 v 6 (default); A: 12 × 9 m, 11 v 11")
-    match.add_argument("--duration", type=float, default=600.0, metavar="S",
-                       help="whole match in simulated seconds, two halves (default 600)")
+    match.add_argument("--duration", type=finite_float, default=600.0, metavar="S",
+                       help="whole match in simulated seconds, two halves (> 0, at most "
+                            f"{ONE_DAY_S:g} without --allow-long; default 600)")
+    add_allow_long(match, "--duration")
     _add_modes(match)
-    match.add_argument("--seed", type=int, default=1, metavar="N", help="seed (default 1)")
+    match.add_argument("--seed", type=seed, default=1, metavar="N",
+                       help="seed, 0 <= N < 2**63 (default 1)")
     match.add_argument("--vision", choices=_VISIONS, default="fast",
                        help="fast: truth + noise + latency (default); camera: rendered "
                             "frames through the vision pipeline (Division B only, slow)")
     match.add_argument("--video", metavar="OUT.mp4", help="write a top-view video")
     match.add_argument("--log", metavar="OUT.jsonl", help="write one JSON line per frame")
     match.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
+    add_force(match)
     match.set_defaults(func=_cmd_match)
 
     tour = sub.add_parser(
         "tournament", help="play seeded matches in parallel and compare two estimator modes",
         description="Play N matches (seeds seed, seed+1, ...) in worker processes; the "
                     "results do not depend on --jobs.")
-    tour.add_argument("--matches", type=int, required=True, metavar="N", help="matches")
+    tour.add_argument("--matches", type=int, required=True, metavar="N",
+                      help=f"matches, 1-{MAX_MATCHES}")
     _add_modes(tour)
     tour.add_argument("--jobs", type=int, default=None, metavar="N",
-                      help="worker processes (default: min(matches, cores))")
-    tour.add_argument("--duration", type=float, default=600.0, metavar="S",
-                      help="length of each match, s (default 600)")
-    tour.add_argument("--seed", type=int, default=1, metavar="N", help="first seed (default 1)")
+                      help=f"worker processes, 1-{MAX_JOBS} (4 × cores; more is refused), at "
+                           "most one per match (default: min(matches, cores))")
+    tour.add_argument("--duration", type=finite_float, default=600.0, metavar="S",
+                      help="length of each match, s (> 0, at most "
+                           f"{ONE_DAY_S:g} without --allow-long; default 600)")
+    add_allow_long(tour, "--duration")
+    tour.add_argument("--seed", type=seed, default=1, metavar="N",
+                      help="first seed (0 <= N, N + matches - 1 < 2**63; default 1)")
     tour.add_argument("--json", metavar="OUT", help="write the results as JSON")
+    add_force(tour)
     tour.set_defaults(func=_cmd_tournament)
 
     bench = bench_sub.add_parser("match", help="real-time factor of a simulated 6 v 6 match")
     bench.add_argument("--json", action="store_true", help="print JSON")
-    bench.add_argument("--duration", type=float, default=20.0, metavar="S",
-                       help="length of each timed match, s (default 20)")
-    bench.add_argument("--repeats", type=int, default=3, help="timed matches (default 3)")
+    bench.add_argument("--duration", type=finite_float, default=20.0, metavar="S",
+                       help="length of each timed match, s (> 0, at most "
+                            f"{ONE_DAY_S:g} without --allow-long; default 20)")
+    add_allow_long(bench, "--duration")
+    bench.add_argument("--repeats", type=bounded_int(1, MAX_REPEATS), default=3,
+                       help=f"timed matches, 1-{MAX_REPEATS} (default 3)")
     bench.add_argument("--profile", action="store_true",
                        help="cProfile one match and print where the time goes")
     bench.set_defaults(func=_cmd_bench_match)

@@ -64,11 +64,14 @@ def _cmd_measure(args: argparse.Namespace) -> int:
         plot_straight,
         track_robot,
     )
+    from experiments.outputs import OutputError, OutputSet, check_folder
     from vision.calibration import CalibrationError
     from vision.io import MediaError, write_poses_csv
 
     team, robot_id = args.robot
     out = Path(args.out) if args.out else Path("out") / f"measure-{Path(args.video).stem}"
+    inputs = (args.video, args.calib, args.colors)
+    names = ("measure.json", "track.csv", "heading.png", "straight.png")
     try:
         config = MeasureConfig(
             max_speed_mps=args.still_speed, max_yaw_rate_rad_s=math.radians(args.still_yaw_rate),
@@ -79,25 +82,29 @@ def _cmd_measure(args: argparse.Namespace) -> int:
                            ("--colors", args.colors)):
             if path is not None and not Path(path).is_file():
                 raise MeasureError(f"{name} {path}: no such file")
+        check_folder(out, option="--out", inputs=inputs, names=names)
         vt = track_robot(args.video, args.calib, team, robot_id, colors=args.colors,
                          robot_height_m=args.robot_height, undistort=args.undistort)
         targets = [math.radians(v) for v in args.targets] if args.targets else None
         m = measure_track(vt.track, config, kind=args.kind, targets_rad=targets,
                           relative_to=args.relative_to)
-        out.mkdir(parents=True, exist_ok=True)
-    except (MeasureError, MediaError, CalibrationError, OSError, ValueError) as exc:
+        files = {"track_csv": "track.csv", "heading_png": "heading.png"}
+        # All files into a staging folder inside --out, renamed together when complete.
+        with OutputSet(inputs=inputs) as outputs:
+            stage = outputs.folder(out, "--out", names=names)
+            write_poses_csv(stage / "track.csv", vt.rows)
+            plot_heading(vt.track, m, stage / "heading.png", targets)
+            if m.straight is not None:
+                plot_straight(vt.track, m.straight, stage / "straight.png")
+                files["straight_png"] = "straight.png"
+            doc = measurement_document(vt, m, config, str(args.video), str(args.calib), files)
+            (stage / "measure.json").write_text(
+                json.dumps(doc, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    except (MeasureError, MediaError, CalibrationError, OSError, ValueError,
+            OutputError) as exc:
         print(f"smallsize measure: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
-    write_poses_csv(out / "track.csv", vt.rows)
-    files = {"track_csv": "track.csv", "heading_png": "heading.png"}
-    plot_heading(vt.track, m, out / "heading.png", targets)
-    if m.straight is not None:
-        plot_straight(vt.track, m.straight, out / "straight.png")
-        files["straight_png"] = "straight.png"
-    doc = measurement_document(vt, m, config, str(args.video), str(args.calib), files)
-    (out / "measure.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n",
-                                      encoding="utf-8")
     print(format_report(vt, m, config))
     for w in m.warnings:
         print(f"smallsize measure: warning: {w}", file=sys.stderr)
@@ -152,7 +159,8 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--kind", choices=("auto", "turns", "straight"), default="auto",
                    help="what the video shows (default auto)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="output folder (default out/measure-<video name>)")
+                   help="output folder (default out/measure-<video name>); its files are "
+                        "replaced together once all are written")
     p.add_argument("--colors", default=None, metavar="FILE",
                    help="colour profile YAML (default: calibrated from the first frame)")
     p.add_argument("--robot-height", type=nonneg_float, default=0.14, metavar="M",

@@ -11,11 +11,20 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from dataclasses import replace
 from pathlib import Path
 
-from experiments.cli.common import lab_from_args
+from experiments.cli.common import (
+    MAX_JOBS,
+    MAX_SEEDS,
+    check_count,
+    check_jobs,
+    check_seed_span,
+    fail,
+    finite_float,
+    lab_from_args,
+    seed,
+)
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -23,6 +32,7 @@ EXIT_BAD_INPUT = 2
 
 def _cmd_sweep_k(args: argparse.Namespace) -> int:
     from experiments.lab import Lab
+    from experiments.outputs import OutputError, check_folder
     from experiments.sweep import (
         SweepConfig,
         format_sweep_table,
@@ -37,16 +47,22 @@ def _cmd_sweep_k(args: argparse.Namespace) -> int:
         if args.k_values is not None:
             cfg = replace(cfg, k_values_per_s=tuple(args.k_values))
         if args.seeds is not None:
+            message = check_count(args.seeds, "--seeds", MAX_SEEDS)
+            if message:
+                return fail("sweep k", message)
             cfg = replace(cfg, seeds=args.seeds)
-    except ValueError as exc:
-        print(f"smallsize sweep k: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        message = check_seed_span(cfg.seed, cfg.seeds, "--seeds")
+        if message:
+            return fail("sweep k", message)
+        check_folder(args.out, option="--out", inputs=(args.sim, args.robot),
+                     names=("sweep_k.json", "sweep_k.png"))
+    except (ValueError, OutputError) as exc:
+        return fail("sweep k", exc)
     result = run_k_sweep(cfg, lab=lab)
     try:
         json_path, png_path = write_sweep_outputs(result, Path(args.out))
-    except OSError as exc:
-        print(f"smallsize sweep k: {args.out}: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    except (OSError, OutputError) as exc:
+        return fail("sweep k", f"--out {args.out}: {exc}")
     if args.json:
         print(json.dumps(sweep_document(result), indent=2))
         return EXIT_OK
@@ -69,12 +85,16 @@ def register_sweep(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
     k.add_argument("--quick", action="store_true",
                    help="7 K values, 3 seeds, 15 s (≈ 3 s; default: 13 K values, 6 seeds, "
                         "40 s, ≈ 25 s)")
-    k.add_argument("--out", default="out/sweep", help="output folder (default out/sweep)")
-    k.add_argument("--seed", type=int, default=1, help="seed of the first world (default 1)")
+    k.add_argument("--out", default="out/sweep",
+                   help="output folder (default out/sweep); sweep_k.json and sweep_k.png are "
+                        "replaced together once both are written")
+    k.add_argument("--seed", type=seed, default=1,
+                   help="seed of the first world (0 <= N, N + seeds - 1 < 2**63; default 1)")
     k.add_argument("--json", action="store_true", help="print the JSON document, not the table")
-    k.add_argument("--k-values", type=float, nargs="+", metavar="K",
+    k.add_argument("--k-values", type=finite_float, nargs="+", metavar="K",
                    help="gains to sweep, 1/s, each in (0, 40)")
-    k.add_argument("--seeds", type=int, help="number of worlds (seeds)")
+    k.add_argument("--seeds", type=int,
+                   help=f"number of worlds (seeds), 1-{MAX_SEEDS}")
     k.add_argument("--sim", metavar="SIM.toml", help="simulator configuration (TOML)")
     k.add_argument("--robot", metavar="ROBOT.toml", help="controller configuration (TOML)")
     k.set_defaults(func=_cmd_sweep_k)
@@ -82,29 +102,31 @@ def register_sweep(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from experiments.reproduce import ReproduceConfig, default_jobs, reproduce
+    from experiments.outputs import OutputError, check_folder
+    from experiments.reproduce import OUTPUT_NAMES, ReproduceConfig, default_jobs, reproduce
 
     jobs = args.jobs if args.jobs is not None else default_jobs()
-    if jobs < 1:
-        print("smallsize reproduce: --jobs must be >= 1", file=sys.stderr)
-        return 2
-    if args.seed < 0:
-        print("smallsize reproduce: --seed must be >= 0", file=sys.stderr)
-        return 2
+    message = check_jobs(jobs)
+    if message:
+        return fail("reproduce", message)
     lab = lab_from_args(args, "reproduce")
     if lab is None:
         return 2
     out_dir = Path(args.out)
-    try:  # fail now, not after the run
-        out_dir.mkdir(parents=True, exist_ok=True)
-        probe = out_dir / ".write-test"
-        probe.write_text("", encoding="utf-8")
-        probe.unlink()
-    except OSError as exc:
-        print(f"smallsize reproduce: --out {out_dir}: {exc}", file=sys.stderr)
-        return 2
     cfg = ReproduceConfig(quick=args.quick, seed=args.seed, jobs=jobs, out_dir=out_dir, lab=lab)
-    out = reproduce(cfg, progress=not args.no_progress)
+    message = check_seed_span(args.seed, max(cfg.rotation_trials, cfg.sweep_config.seeds),
+                              "trials")
+    if message:
+        return fail("reproduce", message)
+    try:  # fail now, not after the run
+        check_folder(out_dir, option="--out", inputs=(args.sim, args.robot, args.design),
+                     names=OUTPUT_NAMES)
+    except OutputError as exc:
+        return fail("reproduce", exc)
+    try:
+        out = reproduce(cfg, progress=not args.no_progress)
+    except OutputError as exc:
+        return fail("reproduce", exc)
     print(out.text())
     print(f"\nwrote {cfg.out_dir}/results.json, calibration.json, CSVs and figures "
           f"({out.results['wall_time_s']:.0f} s, {jobs} job(s))")
@@ -117,9 +139,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                          "measured by the simulated camera, with calibrations and the K sweep")
     rep.add_argument("--quick", action="store_true",
                      help="3 trials per cell, 30 s straight run, a short K sweep")
-    rep.add_argument("--out", default="out/reproduce", help="output folder")
-    rep.add_argument("--seed", type=int, default=1, help="base seed")
-    rep.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    rep.add_argument("--out", default="out/reproduce",
+                     help="output folder (default out/reproduce); its files are replaced "
+                          "together once all are written")
+    rep.add_argument("--seed", type=seed, default=1,
+                     help="base seed (0 <= N, N + trials - 1 < 2**63; default 1)")
+    rep.add_argument("--jobs", type=int, default=None,
+                     help=f"worker processes, 1-{MAX_JOBS} (4 × cores; more is refused), "
+                          "used at most one per task (default: all cores)")
     rep.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     rep.add_argument("--sim", metavar="SIM.toml",
                      help="simulator configuration: robot as built, sensors, ball, camera "

@@ -12,16 +12,32 @@ import argparse
 import math
 import sys
 
-from experiments.cli.common import lab_from_args, write_text_output
+from experiments.cli.common import (
+    MAX_ANGLE_DEG,
+    MAX_TRIALS,
+    ONE_DAY_S,
+    add_allow_long,
+    add_force,
+    angle_deg,
+    check_count,
+    check_duration,
+    check_seed_span,
+    fail,
+    lab_from_args,
+    positive_float,
+    seed,
+    write_text_output,
+)
 
 
 def _cmd_sim_turn(args: argparse.Namespace) -> int:
     from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG
     from experiments.rotation import run_rotation_trial, summarise
 
-    if args.trials < 1:
-        print("--trials: must be >= 1", file=sys.stderr)
-        return 2
+    message = (check_count(args.trials, "--trials", MAX_TRIALS)
+               or check_seed_span(args.seed, args.trials, "--trials"))
+    if message:
+        return fail("sim turn", message)
     lab = lab_from_args(args, "sim turn")
     if lab is None:
         return 2
@@ -48,15 +64,19 @@ def _cmd_sim_turn(args: argparse.Namespace) -> int:
 
 
 def _cmd_sim_render(args: argparse.Namespace) -> int:
+    from experiments.outputs import OutputError
     from experiments.scenes import render_scene
 
+    if args.seconds is not None:
+        message = check_duration(args.seconds, "--seconds", args.allow_long)
+        if message:
+            return fail("sim render", message)
     out = args.out or f"out/render-{args.scene}"
     try:
         result = render_scene(args.scene, out, seed=args.seed, seconds=args.seconds,
                               mp4=not args.no_mp4)
-    except (ValueError, OSError) as exc:
-        print(f"smallsize sim render: {exc}", file=sys.stderr)
-        return 2
+    except (ValueError, OSError, OutputError) as exc:
+        return fail("sim render", exc)
     print(f"{result.frames} frames ({result.seconds:g} s at 60 fps) → {result.out_dir}/"
           "{video.avi, video.mp4, calibration.yaml, truth.csv}")
     return 0
@@ -70,7 +90,9 @@ def _register_sim_config(sim_sub: argparse._SubParsersAction) -> None:
     config_sub = config.add_subparsers(dest="sim_config_command", metavar="ACTION")
     dump = config_sub.add_parser("dump", help="write the default simulator parameters as "
                                  "commented TOML")
-    dump.add_argument("--out", help="file to write (default: stdout)")
+    dump.add_argument("--out", help="file to write (default: stdout; an existing file is "
+                      "kept unless --force)")
+    add_force(dump)
     dump.set_defaults(func=_cmd_dump)
     check = config_sub.add_parser("check", help="validate a simulator parameter file and "
                                   "summarise it")
@@ -81,7 +103,8 @@ def _register_sim_config(sim_sub: argparse._SubParsersAction) -> None:
 def _cmd_dump(args: argparse.Namespace) -> int:
     from sim2d.config import SimConfig, sim_config_to_toml
 
-    return write_text_output(sim_config_to_toml(SimConfig()), args.out, "sim config dump")
+    return write_text_output(sim_config_to_toml(SimConfig()), args.out, "sim config dump",
+                             force=args.force)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -115,12 +138,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     _register_sim_config(sim_sub)
     turn = sim_sub.add_parser("turn", help="rotate in place and report the heading error "
                               "per estimator (the paper's Table 1, from simulator truth)")
-    turn.add_argument("--angles", type=float, nargs="+", default=[90, 180, 270, 360],
-                      help="counter-clockwise turns, degrees")
+    turn.add_argument("--angles", type=angle_deg, nargs="+", default=[90, 180, 270, 360],
+                      help="turns, degrees, counter-clockwise positive (each within "
+                           f"±{MAX_ANGLE_DEG:g}: at most ten turns either way)")
     turn.add_argument("--modes", nargs="+", default=["encoder", "fusion", "kalman"],
                       choices=["encoder", "fusion", "kalman"])
-    turn.add_argument("--trials", type=int, default=3, help="trials per angle and mode")
-    turn.add_argument("--seed", type=int, default=0, help="seed of the first trial")
+    turn.add_argument("--trials", type=int, default=3,
+                      help=f"trials per angle and mode (1-{MAX_TRIALS}, default 3)")
+    turn.add_argument("--seed", type=seed, default=0,
+                      help="seed of the first trial (0 <= seed, seed + trials - 1 < 2**63; "
+                           "default 0)")
     turn.add_argument("--vision", action="store_true",
                       help="measure through the overhead camera and vision (truth beside it)")
     turn.add_argument("--sim", metavar="SIM.toml", help="simulator configuration (TOML)")
@@ -134,8 +161,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "render", help="render a scripted scene: video + calibration + truth",
         description="Scenes: " + "; ".join(f"{s.name}: {s.description}" for s in SCENES.values()))
     render.add_argument("scene", choices=sorted(SCENES))
-    render.add_argument("--out", help="output folder (default out/render-SCENE)")
-    render.add_argument("--seed", type=int, default=1)
-    render.add_argument("--seconds", type=float, default=None, help="length (scene default)")
+    render.add_argument("--out", help="output folder (default out/render-SCENE); its four "
+                        "files are replaced together once all are complete")
+    render.add_argument("--seed", type=seed, default=1, help="seed, 0 <= N < 2**63 (default 1)")
+    render.add_argument("--seconds", type=positive_float, default=None,
+                        help=f"length, s (> 0, at most {ONE_DAY_S:g} without --allow-long; "
+                             "default: the scene's)")
+    add_allow_long(render, "--seconds")
     render.add_argument("--no-mp4", action="store_true", help="skip the viewing copy")
     render.set_defaults(func=_cmd_sim_render)

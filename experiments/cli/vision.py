@@ -24,7 +24,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from experiments.cli.common import nonneg_float, positive_float
+from experiments.cli.common import (
+    MAX_BOARD_CORNERS,
+    add_force,
+    finite_float,
+    nonneg_float,
+    positive_float,
+)
+from experiments.outputs import OutputError, OutputSet
 from vision.calibration import CalibrationError, CameraCalibration
 from vision.colors import ColorProfile, ColorProfileError
 from vision.io import MediaError, PoseRow, read_table
@@ -48,7 +55,8 @@ def _guarded(command: Callable[[argparse.Namespace], int]) -> Callable[[argparse
     def run(args: argparse.Namespace) -> int:
         try:
             return command(args)
-        except (_InputError, MediaError, CalibrationError, OSError, ValueError) as exc:
+        except (_InputError, MediaError, CalibrationError, OSError, ValueError,
+                OutputError) as exc:
             print(f"smallsize vision {args.vision_command}: {_one_line(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
 
@@ -64,14 +72,6 @@ def _existing_file(path: str) -> Path:
     return p
 
 
-def _writable(path: str) -> Path:
-    p = Path(path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise _InputError(f"{path}: directory {parent} does not exist")
-    return p
-
-
 def _board_size(text: str) -> tuple[int, int]:
     """``COLSxROWS`` inner corners → (cols, rows)."""
     parts = text.lower().replace("×", "x").split("x")
@@ -82,6 +82,9 @@ def _board_size(text: str) -> tuple[int, int]:
             f"expected COLSxROWS inner corners such as 9x6, got {text!r}") from None
     if cols < 2 or rows < 2:
         raise argparse.ArgumentTypeError(f"needs at least 2x2 inner corners, got {text!r}")
+    if cols > MAX_BOARD_CORNERS or rows > MAX_BOARD_CORNERS:
+        raise argparse.ArgumentTypeError(
+            f"at most {MAX_BOARD_CORNERS} inner corners a side, got {text!r}")
     return cols, rows
 
 
@@ -121,6 +124,19 @@ def read_field_points(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
     """Intrinsics from checkerboard images, pose from field points or a board on the field."""
+    if (args.field_points is None) == (args.image_for_extrinsics is None):
+        raise _InputError("give exactly one of --field-points and --image-for-extrinsics "
+                          "(the camera's pose on the field)")
+    inputs = (*args.images, args.field_points, args.image_for_extrinsics)
+    outputs = OutputSet(inputs=inputs, force=args.force)
+    tmp = outputs.file(args.out, "--out")  # checked before the work, renamed after it
+    with outputs:
+        _calibrate(args, tmp)
+    print(f"wrote {args.out}")
+    return EXIT_OK
+
+
+def _calibrate(args: argparse.Namespace, tmp: Path) -> None:
     from vision.camera_fit import (
         MIN_BOARD_VIEWS,
         board_on_field_points_m,
@@ -133,10 +149,6 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     )
     from vision.io import read_image
 
-    if (args.field_points is None) == (args.image_for_extrinsics is None):
-        raise _InputError("give exactly one of --field-points and --image-for-extrinsics "
-                          "(the camera's pose on the field)")
-    out = _writable(args.out)
     images = [(path, read_image(path)) for path in args.images]
     if args.field_points is not None:
         field_world, field_pixels = read_field_points(_existing_file(args.field_points))
@@ -193,7 +205,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
         source = f"the board in {args.image_for_extrinsics}"
 
     calibration = build_calibration(camera_matrix, dist, rvec, tvec, size)
-    calibration.save(out)
+    calibration.save(tmp)
     k = calibration.K
     centre = calibration.camera_center_m
     print(f"intrinsics from {len(corners)} of {len(images)} images: RMS reprojection "
@@ -202,8 +214,6 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     print("  k1 k2 p1 p2 k3 = " + " ".join(f"{v:.5f}" for v in calibration.dist_coeffs))
     print(f"pose from {source}: RMS reprojection {math.sqrt(float(np.mean(residual ** 2))):.3f} "
           f"px; camera at ({centre[0]:.3f}, {centre[1]:.3f}, {centre[2]:.3f}) m")
-    print(f"wrote {out}")
-    return EXIT_OK
 
 
 # --------------------------------------------------------------------- detect
@@ -222,7 +232,7 @@ def add_detect_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p.add_argument("--colors", metavar="PROFILE.yaml",
                    help="colour profile (default: automatic calibration from the image)")
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--robot-height", type=float, default=0.14, metavar="M",
+    p.add_argument("--robot-height", type=nonneg_float, default=0.14, metavar="M",
                    help="height of the robot tops (marker plane), m (default 0.14)")
     p.set_defaults(func=_cmd_detect)
     return p
@@ -335,20 +345,23 @@ def _cmd_track(args: argparse.Namespace) -> int:
     from vision.track import track_video
 
     _existing_file(args.calib)
-    out = _writable(args.out)
-    tracking = track_video(args.video, args.calib, colors=args.colors,
-                           robot_height_m=args.robot_height, undistort=args.undistort,
-                           timeout_s=args.timeout)
-    counts: list[int] = []
+    outputs = OutputSet(inputs=(args.video, args.calib, args.colors), force=args.force)
+    tmp = outputs.file(args.out, "--out")  # refused before anything is read or written
+    with outputs:
+        tracking = track_video(args.video, args.calib, colors=args.colors,
+                               robot_height_m=args.robot_height, undistort=args.undistort,
+                               timeout_s=args.timeout)
+        counts: list[int] = []
 
-    def rows() -> Iterator[PoseRow]:
-        for frame in tracking:
-            counts.append(len(frame.robots))
-            yield from frame.pose_rows()
+        def rows() -> Iterator[PoseRow]:
+            for frame in tracking:
+                counts.append(len(frame.robots))
+                yield from frame.pose_rows()
 
-    start = time.perf_counter()  # wall clock for the report only
-    n_rows = write_poses_csv(out, rows())
-    elapsed = time.perf_counter() - start
+        start = time.perf_counter()  # wall clock for the report only
+        n_rows = write_poses_csv(tmp, rows())
+        elapsed = time.perf_counter() - start
+    out = args.out
     frames = len(counts)
     rate = frames / elapsed if elapsed > 0 else math.inf
     per_frame = (f"{np.mean(counts):.2f} (min {min(counts)}, max {max(counts)})" if counts
@@ -413,7 +426,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                      metavar="X,Y[,Z]",
                      help="world position of the field board's first inner corner, m "
                           "(default 0,0,0; write negative values as --board-origin=-1,0.5)")
-    cal.add_argument("--board-yaw", type=float, default=0.0, metavar="DEG",
+    cal.add_argument("--board-yaw", type=finite_float, default=0.0, metavar="DEG",
                      help="direction of the field board's rows, counter-clockwise from world "
                           "+x, degrees (default 0)")
     cal.add_argument("--field-board", type=_board_size, default=None, metavar="COLSxROWS",
@@ -421,7 +434,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     cal.add_argument("--field-square-m", type=positive_float, default=None, metavar="S",
                      help="square side of the field board, m (default: --square-m)")
     cal.add_argument("--out", required=True, metavar="CALIB.yaml",
-                     help="calibration file to write")
+                     help="calibration file to write (an existing file is kept unless --force; "
+                          "never one of the images)")
+    add_force(cal)
     cal.set_defaults(func=_guarded(_cmd_calibrate))
 
     add_detect_parser(vision_subparsers)
@@ -434,7 +449,10 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     track.add_argument("video", metavar="VIDEO", help="video file (e.g. lossless FFV1 .avi)")
     track.add_argument("--calib", required=True, metavar="CALIB.yaml",
                        help="camera calibration of the video (OpenCV YAML)")
-    track.add_argument("--out", required=True, metavar="POSES.csv", help="pose CSV to write")
+    track.add_argument("--out", required=True, metavar="POSES.csv",
+                       help="pose CSV to write (an existing file is kept unless --force; never "
+                            "the video or an input)")
+    add_force(track)
     track.add_argument("--robot-height", type=nonneg_float, default=0.14, metavar="M",
                        help="height of the marker plane above the floor, m (default 0.14)")
     track.add_argument("--colors", default=None, metavar="PROFILE.yaml",

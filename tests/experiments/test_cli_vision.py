@@ -308,11 +308,14 @@ def test_calibrate_with_a_board_lying_on_the_field(parser, capsys, tmp_path, boa
     assert np.linalg.norm(calib.camera_center_m - CAMERA.camera_center_m) < 0.05
     field = np.array([[1.5, -0.8, 0.14], [-1.0, 0.9, 0.14], [2.0, 1.2, 0.0]])
     assert np.abs(calib.project(field) - CAMERA.project(field)).max() < 1.5
-    # The same image with the wrong board size: no board, exit 2 naming the image.
+    # The same image with the wrong board size: no board, exit 2 naming the image; the
+    # calibration written before stays as it was.
+    before = out_path.read_bytes()
     code, _, err = run(parser, capsys, "calibrate", *paths, "--board", "9x6", "--square-m",
                        "0.03", "--image-for-extrinsics", on_field, "--field-board", "7x5",
-                       "--out", out_path)
+                       "--out", out_path, "--force")
     assert code == 2 and "on_field.png" in err
+    assert out_path.read_bytes() == before
 
 
 # ------------------------------------------------------------------ detect
