@@ -5,16 +5,13 @@ import numpy as np
 import pytest
 
 from experiments.cli import main
-from experiments.sweep import (
+from experiments.sweep import SweepConfig, run_k_sweep, sweep_document, sweep_sensors
+from experiments.sweep_theory import (
     FusionErrorModel,
-    SweepConfig,
     noise_error_rad,
     noise_optimal_k_per_s,
     run_error_budget,
-    run_k_sweep,
     steady_state_error_rad,
-    sweep_document,
-    sweep_sensors,
 )
 from robot_ctrl import EstimatorConfig, RobotParams, SensorSample, make_estimator
 
