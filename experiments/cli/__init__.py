@@ -11,6 +11,7 @@ thin and call library functions:
 * :mod:`.match` — ``match``, ``tournament``, ``bench match``
 * :mod:`.vision` — ``vision calibrate|detect|track|evaluate``
 * :mod:`.config` — ``config dump|check``
+* :mod:`.firmware` — ``firmware config`` (the C controller's constants)
 
 Exit codes: 0 success, 2 bad input or output (one line on stderr,
 ``smallsize CMD: --flag: reason``; usage errors too), 130 interrupted (Ctrl-C or
@@ -29,7 +30,17 @@ import sys
 from collections.abc import Sequence
 
 from experiments import __version__, outputs
-from experiments.cli import bench, calibrate, config, match, measure, reproduce, sim, vision
+from experiments.cli import (
+    bench,
+    calibrate,
+    config,
+    firmware,
+    match,
+    measure,
+    reproduce,
+    sim,
+    vision,
+)
 from experiments.cli.common import Parser
 
 EXIT_INTERRUPTED = 130
@@ -51,6 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
     match.register(sub, bench_sub)
     vision.register(sub)
     config.register(sub)
+    firmware.register(sub)
     return parser
 
 

@@ -33,6 +33,7 @@ LEAVES = [
     ["bench", "render"],
     ["bench", "vision"],
     ["bench", "match"],
+    ["firmware", "config", "--out", "rc_config.h"],
 ]
 
 

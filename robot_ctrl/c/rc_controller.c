@@ -1,0 +1,198 @@
+/* rc_controller.c - the 140 Hz heading and motion loop, robot_ctrl/controller.py.
+ *
+ * One rc_step per control period:
+ *  1. the estimator turns the sample into theta; theta_u += wrap(theta - theta_u);
+ *  2. e = wrap(target - theta) for targets in [-pi, pi), e = target - theta_u beyond
+ *     (or when the command says the target is unwrapped);
+ *  3. heading PID: e -> omega*, within the max yaw rate;
+ *  4. slew limits: translation by norm (max_accel dt), omega* by max_yaw_accel dt;
+ *  5. eq. 1 wheel setpoints, all scaled together when one exceeds the wheel limit;
+ *  6. per wheel  V = f kv m* + kp (m* - m) + ki int(m* - m) dt, clamped to the supply
+ *     and to the current limit |V - kv m| <= I_max R_w, integrating only when not clamped.
+ * A non-finite command is ignored and counted; missing readings never reach the outputs.
+ */
+#include <math.h>
+
+#include "rc.h"
+
+int rc_init(rc_state *s, const rc_params *p, int32_t mode)
+{
+    rc_state zero = {0};
+    if (s == 0 || p == 0) {
+        return RC_ERR_ARG;
+    }
+    if (mode != RC_MODE_ENCODER && mode != RC_MODE_FUSION && mode != RC_MODE_KALMAN) {
+        return RC_ERR_ARG;
+    }
+    if (p->kin.wheel_count < 3 || p->kin.wheel_count > RC_MAX_WHEELS) {
+        return RC_ERR_ARG;
+    }
+    *s = zero;
+    s->mode = mode;
+    return rc_reset(s, p, RC_LIT(0.0));
+}
+
+int rc_reset(rc_state *s, const rc_params *p, rc_real heading_rad)
+{
+    int32_t i;
+    if (!isfinite(heading_rad)) {
+        return RC_ERR_ARG;
+    }
+    switch (s->mode) {
+    case RC_MODE_FUSION:
+        rc_fusion_reset(s, p, heading_rad);
+        break;
+    case RC_MODE_KALMAN:
+        rc_kalman_reset(s, p, heading_rad);
+        break;
+    default:
+        rc_encoder_reset(s, p, heading_rad);
+        break;
+    }
+    s->heading_unwrapped_rad = s->heading_rad;
+    rc_pid_reset(&s->pid, s->heading_unwrapped_rad);
+    s->command.vx_mps = RC_LIT(0.0);
+    s->command.vy_mps = RC_LIT(0.0);
+    s->command.heading_rad = s->heading_rad;
+    s->command.heading_unwrapped = 0;
+    s->vx_ref_mps = RC_LIT(0.0);
+    s->vy_ref_mps = RC_LIT(0.0);
+    s->omega_ref_rad_s = RC_LIT(0.0);
+    s->heading_error_rad = RC_LIT(0.0);
+    s->motor_current_a = RC_LIT(0.0);
+    for (i = 0; i < RC_MAX_WHEELS; i++) {
+        s->wheel_integral_v[i] = RC_LIT(0.0);
+    }
+    return RC_OK;
+}
+
+/* Step 6: the motor speed loops; returns the estimated total motor current, A. */
+static rc_real wheel_loops(rc_state *s, const rc_params *p, const rc_sample *in,
+                           const rc_real *setpoints, rc_real *voltages)
+{
+    const rc_drive_params *d = &p->drive;
+    int usable = rc_usable_wheels(p, in);
+    rc_real total_current = RC_LIT(0.0);
+    int32_t i;
+    for (i = 0; i < p->kin.wheel_count; i++) {
+        rc_real sp = setpoints[i], speed, err, unclamped, emf, lo, hi, clamped;
+        int integrate;
+        if (usable) {
+            speed = in->wheel_mps[i];
+            err = sp - speed;
+        } else {
+            speed = sp;
+            err = RC_LIT(0.0);
+        }
+        unclamped = d->ff_v_per_mps * sp + d->kp_v_per_mps * err + s->wheel_integral_v[i];
+        emf = d->kv * speed;
+        lo = emf - d->current_window_v;
+        if (lo < -d->vmax) {
+            lo = -d->vmax;
+        }
+        hi = emf + d->current_window_v;
+        if (hi > d->vmax) {
+            hi = d->vmax;
+        }
+        if (lo > hi) { /* back-EMF beyond the supply: best effort at the nearer bound */
+            lo = hi = emf > RC_LIT(0.0) ? d->vmax : -d->vmax;
+        }
+        if (unclamped > hi) {
+            clamped = hi;
+            integrate = err < RC_LIT(0.0);
+        } else if (unclamped < lo) {
+            clamped = lo;
+            integrate = err > RC_LIT(0.0);
+        } else {
+            clamped = unclamped;
+            integrate = 1;
+        }
+        if (integrate) {
+            rc_real acc = s->wheel_integral_v[i] + d->ki_dt_v_per_m * err;
+            s->wheel_integral_v[i] = acc > d->vmax ? d->vmax : (acc < -d->vmax ? -d->vmax : acc);
+        }
+        voltages[i] = clamped;
+        total_current += RC_FABS(clamped - emf) * d->inv_resistance;
+    }
+    return total_current;
+}
+
+void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_command *cmd,
+             rc_output *out)
+{
+    const rc_drive_params *d = &p->drive;
+    rc_real theta, target, error, omega_cmd, dvx, dvy, dv, dw, peak = RC_LIT(0.0);
+    int32_t i, n = p->kin.wheel_count;
+
+    if (cmd != 0) {
+        if (isfinite(cmd->vx_mps) && isfinite(cmd->vy_mps) && isfinite(cmd->heading_rad)) {
+            s->command = *cmd;
+            s->command.heading_unwrapped = cmd->heading_unwrapped ? 1 : 0;
+        } else {
+            s->counters.rejected_commands++;
+        }
+    }
+    /* 1. estimate, unwrap */
+    switch (s->mode) {
+    case RC_MODE_FUSION:
+        theta = rc_fusion_update(s, p, in);
+        break;
+    case RC_MODE_KALMAN:
+        theta = rc_kalman_update(s, p, in);
+        break;
+    default:
+        theta = rc_encoder_update(s, p, in);
+        break;
+    }
+    s->heading_unwrapped_rad = rc_unwrap_step(p, s->heading_unwrapped_rad, theta);
+
+    /* 2., 3. heading error and PID */
+    target = s->command.heading_rad;
+    if (s->command.heading_unwrapped || !rc_is_wrapped(p, target)) {
+        error = target - s->heading_unwrapped_rad;
+    } else {
+        error = rc_wrap(p, target - theta);
+    }
+    s->heading_error_rad = error;
+    omega_cmd = rc_pid_step(&s->pid, &p->pid, error, s->heading_unwrapped_rad);
+
+    /* 4. slew limits (norm-limited for translation) */
+    dvx = s->command.vx_mps - s->vx_ref_mps;
+    dvy = s->command.vy_mps - s->vy_ref_mps;
+    dv = rc_hypot(dvx, dvy);
+    if (dv > d->dv_max) {
+        rc_real scale = d->dv_max / dv;
+        dvx *= scale;
+        dvy *= scale;
+    }
+    s->vx_ref_mps += dvx;
+    s->vy_ref_mps += dvy;
+    dw = omega_cmd - s->omega_ref_rad_s;
+    dw = rc_min(d->dw_max, rc_max(-d->dw_max, dw));
+    s->omega_ref_rad_s += dw;
+
+    /* 5. eq. 1, then scale all wheels together if one is too fast */
+    rc_wheel_speeds(&p->kin, s->vx_ref_mps, s->vy_ref_mps, s->omega_ref_rad_s, out->speeds_mps);
+    for (i = 0; i < n; i++) {
+        if (RC_FABS(out->speeds_mps[i]) > peak) {
+            peak = RC_FABS(out->speeds_mps[i]);
+        }
+    }
+    if (peak > d->max_wheel_speed_mps) {
+        rc_real k = d->max_wheel_speed_mps / peak;
+        for (i = 0; i < n; i++) {
+            out->speeds_mps[i] = out->speeds_mps[i] * k;
+        }
+    }
+    for (i = n; i < RC_MAX_WHEELS; i++) {
+        out->speeds_mps[i] = RC_LIT(0.0);
+        out->voltages_v[i] = RC_LIT(0.0);
+    }
+
+    /* 6. motor loops; the estimator hears the motor current (compass disturbance) */
+    s->motor_current_a = wheel_loops(s, p, in, out->speeds_mps, out->voltages_v);
+    if (isfinite(s->motor_current_a)) {
+        s->estimator_current_a = RC_FABS(s->motor_current_a);
+    }
+    out->heading_rad = theta;
+}

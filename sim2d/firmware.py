@@ -1,0 +1,340 @@
+"""The C99 controller (``robot_ctrl/c``) compiled for the host and driven from Python.
+
+Software in the loop: :class:`FirmwareController` has the constructor, ``step``
+and ``reset`` of :class:`robot_ctrl.HeadingController`, but every period runs
+the firmware's ``rc_step`` through a cffi binding in API mode (the compiler
+checks the binding's struct layout against ``rc.h``). ``precision="double"``
+is the build that equals the Python reference bit for bit; ``"float32"`` is
+what a Cortex-M4F runs.
+
+:func:`build` compiles the sources with the firmware's own flags
+(:data:`robot_ctrl.c.COMPILE_FLAGS`: C99, no FMA contraction, warnings as
+errors) and links them into a Python extension; it needs a C compiler
+(``$CC``, else ``cc``/``gcc``) and the Python headers. Builds are cached by a
+hash of the sources and options.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import robot_ctrl.c as rc_c
+from robot_ctrl import (
+    ControllerConfig,
+    ControllerGains,
+    EstimatorConfig,
+    MotionCommand,
+    RobotParams,
+    SensorSample,
+    WheelCommand,
+)
+from robot_ctrl.c.config import INT_FIELDS, MODES, firmware_constants
+from robot_ctrl.estimators import EstimatorDiagnostics
+
+PRECISIONS = ("double", "float32")
+"""Real types of the C build: host double (exact) or float32 (the robot's)."""
+
+_BEGIN = "/* --- cffi:begin"
+_END = "/* --- cffi:end --- */"
+_CACHE: dict[tuple[str, int, str], FirmwareLibrary] = {}
+
+
+@dataclass(frozen=True)
+class FirmwareLibrary:
+    """A compiled build: the cffi ``ffi`` and ``lib`` objects and how it was made."""
+
+    ffi: Any
+    lib: Any
+    precision: str
+    max_wheels: int
+    path: Path
+
+
+def find_compiler() -> str | None:
+    """The C compiler a build uses (``$CC``, ``cc``, ``gcc`` or ``clang``), or None."""
+    for name in (os.environ.get("CC", ""), "cc", "gcc", "clang"):
+        if name:
+            found = shutil.which(name.split()[0])
+            if found:
+                return found
+    return None
+
+
+def cdef_text(precision: str, max_wheels: int = 8, with_config: bool = False) -> str:
+    """The declarations of ``rc.h`` that the binding sees (between its cffi markers)."""
+    _check_precision(precision)
+    text = (rc_c.SOURCE_DIR / rc_c.HEADER).read_text(encoding="utf-8")
+    start = text.index(_BEGIN)
+    start = text.index("\n", start) + 1
+    body = text[start:text.index(_END)]
+    real = "double" if precision == "double" else "float"
+    body = body.replace("RC_MAX_WHEELS", str(int(max_wheels)))
+    extra = "void rc_config_params(rc_params *out);\n" if with_config else ""
+    return f"typedef {real} rc_real;\n{body}{extra}"
+
+
+def _check_precision(precision: str) -> None:
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision: must be one of {', '.join(PRECISIONS)}, got {precision!r}")
+
+
+def _digest(precision: str, max_wheels: int, header: str) -> str:
+    h = hashlib.sha256()
+    for path in (rc_c.SOURCE_DIR / rc_c.HEADER, *rc_c.source_paths()):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    h.update(f"{precision}|{max_wheels}|{rc_c.COMPILE_FLAGS}|".encode())
+    h.update(header.encode())
+    return h.hexdigest()[:16]
+
+
+def build(precision: str = "double", build_dir: str | Path | None = None,
+          config_header: str | Path | None = None, max_wheels: int = 8) -> FirmwareLibrary:
+    """Compile the C controller into a Python extension and load it.
+
+    Args:
+        precision: "double" (``-DRC_DOUBLE``) or "float32".
+        build_dir: where to build; a per-user cache folder under the temp dir when None.
+        config_header: an ``rc_config.h``; when given the extension also exports
+            ``rc_config_params(rc_params *out)``, which copies ``RC_CONFIG_INIT``.
+        max_wheels: ``RC_MAX_WHEELS`` of the build.
+
+    Raises:
+        RuntimeError: no C compiler, or the sources do not compile.
+    """
+    _check_precision(precision)
+    import cffi  # a build-time dependency only
+
+    header_text = Path(config_header).read_text(encoding="utf-8") if config_header else ""
+    digest = _digest(precision, max_wheels, header_text)
+    key = (precision, max_wheels, digest)
+    if key in _CACHE:
+        return _CACHE[key]
+    cc = find_compiler()
+    if cc is None:
+        raise RuntimeError("no C compiler found (set $CC, or install gcc or clang)")
+    root = Path(build_dir) if build_dir is not None else (
+        Path(tempfile.gettempdir()) / f"smallsize-firmware-{os.getuid()}")
+    out_dir = root / f"{precision}-{digest}"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    name = f"_rc_{precision}_w{max_wheels}_{digest}"
+    built_before = sorted(out_dir.glob(f"{name}*.so"))
+    if built_before:  # the same sources and options were built here already
+        built = _load(name, built_before[0], precision, max_wheels)
+        _CACHE[key] = built
+        return built
+    defines = [f"-DRC_MAX_WHEELS={max_wheels}"] + (["-DRC_DOUBLE"] if precision == "double"
+                                                   else [])
+    objects = []
+    for src in rc_c.source_paths():
+        obj = out_dir / (src.stem + ".o")
+        cmd = [cc, *rc_c.COMPILE_FLAGS, "-O2", "-fPIC", *defines, "-I", str(rc_c.SOURCE_DIR),
+               "-c", str(src), "-o", str(obj)]
+        done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if done.returncode != 0:
+            raise RuntimeError(f"compiling {src.name} failed:\n{done.stderr}")
+        objects.append(str(obj))
+    source = '#include "rc.h"\n'
+    include_dirs = [str(rc_c.SOURCE_DIR)]
+    if config_header:
+        cfg_dir = out_dir / "config"
+        cfg_dir.mkdir(exist_ok=True)
+        (cfg_dir / "rc_config.h").write_text(header_text, encoding="utf-8")
+        include_dirs.insert(0, str(cfg_dir))
+        source += ('#include "rc_config.h"\n'
+                   "void rc_config_params(rc_params *out)\n"
+                   "{\n    static const rc_params cfg = RC_CONFIG_INIT;\n    *out = cfg;\n}\n")
+    ffi = cffi.FFI()
+    ffi.cdef(cdef_text(precision, max_wheels, with_config=bool(config_header)))
+    ffi.set_source(
+        name, source, include_dirs=include_dirs, extra_objects=objects, libraries=["m"],
+        define_macros=[("RC_MAX_WHEELS", str(max_wheels))]
+        + ([("RC_DOUBLE", None)] if precision == "double" else []),
+        extra_compile_args=["-ffp-contract=off"])
+    so_path = Path(ffi.compile(tmpdir=str(out_dir), verbose=False))
+    built = _load(name, so_path, precision, max_wheels)
+    _CACHE[key] = built
+    return built
+
+
+def _load(name: str, so_path: Path, precision: str, max_wheels: int) -> FirmwareLibrary:
+    spec = importlib.util.spec_from_file_location(name, so_path)
+    if spec is None or spec.loader is None:
+        raise RuntimeError(f"cannot load the built extension {so_path}")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return FirmwareLibrary(module.ffi, module.lib, precision, max_wheels, so_path)
+
+
+def fill_params(built: FirmwareLibrary, constants: dict[str, dict[str, Any]]) -> Any:
+    """A new ``rc_params *`` filled from :func:`robot_ctrl.c.config.firmware_constants`."""
+    p = built.ffi.new("rc_params *")
+    for group, fields in constants.items():
+        target = p if group == "" else getattr(p, group)
+        for key, value in fields.items():
+            if key in INT_FIELDS:
+                setattr(target, key, int(value))
+            elif isinstance(value, tuple) and value and isinstance(value[0], tuple):
+                arr = getattr(target, key)
+                for i, row in enumerate(value):
+                    for j, v in enumerate(row):
+                        arr[i][j] = v
+            elif isinstance(value, tuple):
+                arr = getattr(target, key)
+                for i, v in enumerate(value):
+                    arr[i] = v
+            else:
+                setattr(target, key, value)
+    return p
+
+
+def set_sample(c_sample: Any, sample: SensorSample, wheel_count: int) -> None:
+    """Copy a :class:`SensorSample` into an ``rc_sample``, with explicit presence flags.
+
+    ``None`` is "missing" (flag 0); a NaN stays a present NaN. A wheel tuple of the
+    wrong length is passed as missing (the reference rejects and counts it alike);
+    a ``None`` element becomes NaN (also rejected and counted alike).
+    """
+    ws = sample.wheel_speeds_mps
+    if ws is None or len(ws) != wheel_count:
+        c_sample.has_wheels = 0
+    else:
+        c_sample.has_wheels = 1
+        arr = c_sample.wheel_mps
+        for i, v in enumerate(ws):
+            arr[i] = math.nan if v is None else v
+    g = sample.gyro_rad_s
+    c_sample.has_gyro = 0 if g is None else 1
+    c_sample.gyro_rad_s = 0.0 if g is None else g
+    c = sample.compass_rad
+    c_sample.has_compass = 0 if c is None else 1
+    c_sample.compass_rad = 0.0 if c is None else c
+
+
+def set_command(c_command: Any, command: MotionCommand) -> None:
+    """Copy a :class:`MotionCommand` into an ``rc_command``."""
+    c_command.vx_mps = command.vx_mps
+    c_command.vy_mps = command.vy_mps
+    c_command.heading_rad = command.heading_rad
+    c_command.heading_unwrapped = 1 if command.heading_unwrapped else 0
+
+
+class FirmwareController:
+    """:class:`robot_ctrl.HeadingController`'s interface, run by the compiled C step.
+
+    Args:
+        mode: estimator, "encoder" | "fusion" | "kalman".
+        params: nominal robot parameters.
+        config: estimator configuration.
+        dt_s: control period, s.
+        gains: loop gains (defaults when None).
+        precision: "double" (equals the Python reference bit for bit) or "float32".
+        library: a build of that precision to use (:func:`build`); built (or taken
+            from the cache) when None.
+    """
+
+    def __init__(self, mode: str, params: RobotParams, config: EstimatorConfig,
+                 dt_s: float = 1.0 / 140.0, gains: ControllerGains | None = None,
+                 precision: str = "double", library: FirmwareLibrary | None = None) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode: must be one of {', '.join(MODES)}, got {mode!r}")
+        _check_precision(precision)
+        self.mode = mode
+        self.params = params
+        self.config = config
+        self.gains = gains if gains is not None else ControllerGains()
+        self.dt_s = dt_s
+        self.precision = precision
+        if library is not None and library.precision != precision:
+            raise ValueError(f"library: a {library.precision} build, not {precision}")
+        self._lib = library if library is not None else build(precision)
+        ffi, lib = self._lib.ffi, self._lib.lib
+        self._constants = firmware_constants(
+            ControllerConfig(robot=params, estimator=config, gains=self.gains), dt_s)
+        self._n = params.wheel_count
+        if self._n > self._lib.max_wheels:
+            raise ValueError(f"params: {self._n} wheels, the build has at most "
+                             f"{self._lib.max_wheels}")
+        self._params = fill_params(self._lib, self._constants)
+        self._state = ffi.new("rc_state *")
+        self._sample = ffi.new("rc_sample *")
+        self._command = ffi.new("rc_command *")
+        self._out = ffi.new("rc_output *")
+        if lib.rc_init(self._state, self._params, MODES[mode]) != lib.RC_OK:
+            raise ValueError("rc_init refused the configuration")
+        self.last_output = WheelCommand((0.0,) * self._n, (0.0,) * self._n)
+
+    @property
+    def state(self) -> Any:
+        """The C ``rc_state`` (a cffi struct; ``ffi.buffer`` of it is a snapshot)."""
+        return self._state
+
+    @property
+    def c_params(self) -> Any:
+        """The C ``rc_params`` the step runs with."""
+        return self._params
+
+    @property
+    def library(self) -> FirmwareLibrary:
+        """The compiled build."""
+        return self._lib
+
+    def reset(self, heading_rad: float) -> None:
+        """Start from rest at a known heading (ValueError if it is not finite)."""
+        if self._lib.lib.rc_reset(self._state, self._params, heading_rad) != self._lib.lib.RC_OK:
+            raise ValueError(f"heading_rad: must be finite, got {heading_rad!r}")
+        self.last_output = WheelCommand((0.0,) * self._n, (0.0,) * self._n)
+
+    def step(self, sample: SensorSample, command: MotionCommand | None = None) -> WheelCommand:
+        """One control period. ``command=None`` keeps the previous command."""
+        set_sample(self._sample, sample, self._n)
+        cmd = self._lib.ffi.NULL
+        if command is not None:
+            set_command(self._command, command)
+            cmd = self._command
+        self._lib.lib.rc_step(self._state, self._params, self._sample, cmd, self._out)
+        n = self._n
+        self.last_output = WheelCommand(tuple(self._out.speeds_mps[0:n]),
+                                        tuple(self._out.voltages_v[0:n]))
+        return self.last_output
+
+    @property
+    def heading_rad(self) -> float:
+        """Estimated heading, rad, in [-π, π)."""
+        return float(self._state.heading_rad)
+
+    @property
+    def heading_unwrapped_rad(self) -> float:
+        """The unwrapped heading the controller tracks targets on, rad."""
+        return float(self._state.heading_unwrapped_rad)
+
+    @property
+    def heading_error_rad(self) -> float:
+        """The last heading error, rad."""
+        return float(self._state.heading_error_rad)
+
+    @property
+    def motor_current_a(self) -> float:
+        """Estimated total motor current of the last period, A."""
+        return float(self._state.motor_current_a)
+
+    @property
+    def rejected_commands(self) -> int:
+        """Non-finite commands ignored since construction."""
+        return int(self._state.counters.rejected_commands)
+
+    @property
+    def diagnostics(self) -> EstimatorDiagnostics:
+        """The estimator's rejection counters, as the Python estimators report them."""
+        c = self._state.counters
+        return EstimatorDiagnostics(c.rejected_gyro, c.rejected_encoder, c.rejected_compass,
+                                    c.gated_encoder, c.gated_compass)
