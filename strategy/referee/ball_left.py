@@ -56,6 +56,25 @@ def crossing_fraction(a0: float, a1: float, line: float) -> float:
     return clamp((line - a0) / (a1 - a0), 0.0, 1.0)
 
 
+CROSSING_LOOKBACK_FRAMES = 10.0
+"""How far back along the last frame's path the centre's crossing may be put, frames."""
+
+
+def centre_crossing_fraction(a0: float, a1: float, line: float) -> float:
+    """Fraction s ≤ 1 of the way a0 → a1 at which the ball centre crossed ``line``.
+
+    Unlike :func:`crossing_fraction` it may be negative: when the ball is first
+    seen wholly over the line, its centre may have crossed before the previous
+    sighting (a ball nearly parallel to the line crosses its centre-line long
+    before it is wholly over), and the crossing point lies back along the path,
+    ``s = (line − a0) / (a1 − a0)``; bounded at −CROSSING_LOOKBACK_FRAMES so a
+    ball barely moving across the line does not put it far away.
+    """
+    if a1 == a0:
+        return 0.0
+    return clamp((line - a0) / (a1 - a0), -CROSSING_LOOKBACK_FRAMES, 1.0)
+
+
 def _toucher_text(toucher: RobotObservation | None) -> str:
     return "nobody" if toucher is None else f"{toucher.team} {toucher.robot_id}"
 
@@ -109,12 +128,12 @@ class BallLeftFieldDetector:
             if (conceding is None and field.has_goals
                     and abs(x1) <= field.half_length_m + field.goal_depth_m):
                 conceding = field.goal_containing(x1 - sx * margin, y1)  # seen in the goal
-            s_line = crossing_fraction(x0, x1, sx * field.half_length_m)
+            s_line = centre_crossing_fraction(x0, x1, sx * field.half_length_m)
             crossing = (sx * field.half_length_m, y0 + s_line * (y1 - y0))
             if conceding is not None:
                 return self._goal(t, conceding, crossing, toucher, goals, fouled_at)
             return self._goal_line_out(t, sx, crossing, toucher, "ball_out")
-        s_line = crossing_fraction(y0, y1, sy * field.half_width_m)
+        s_line = centre_crossing_fraction(y0, y1, sy * field.half_width_m)
         crossing = (x0 + s_line * (x1 - x0), sy * field.half_width_m)
         return self._touch_line_out(t, crossing, toucher)
 

@@ -367,14 +367,12 @@ def test_ball_crossing_the_goal_line_just_inside_or_outside_a_post(
     assert (state.blue_goals, state.yellow_goals) == goals
 
 
-@pytest.mark.xfail(strict=True, reason="referee bug: the crossing point is interpolated "
-                   "only between the last two sightings (clamped to s >= 0), so when the "
-                   "ball centre crossed the line before the previous frame the event and "
-                   "the throw-in spot lie at the previous sighting instead")
 def test_diagonal_ball_out_lies_where_the_centre_crossed_the_touch_line() -> None:
     """§6.1.1: the throw-in is placed where the ball crossed the touch line. A shallow
     ball (3 m/s along, 0.3 m/s across) is wholly over 0.0265 / 0.3 = 88 ms = 5 frames
-    after its centre crossed the line: the crossing point must still be found."""
+    after its centre crossed the line: the crossing point must still be found (it was
+    put at the previous sighting, 0.25 m along, until the crossing was extrapolated
+    back along the path)."""
     match = Match()
     match.start_play()
     vx, vy = 3.0, 0.3
