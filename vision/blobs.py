@@ -218,11 +218,17 @@ def _split_region(roi: np.ndarray, classes: int) -> tuple[np.ndarray, np.ndarray
     parts = {}
     for ci in range(len(COLOR_NAMES)):
         if classes & (1 << ci):
-            mask = cv2.compare(cv2.bitwise_and(roi, 1 << ci), 0, cv2.CMP_GT)
+            # numpy, not cv2.bitwise_and: OpenCV reads an array of up to 4 elements (a
+            # 4 × 1 region) as a Scalar, which gives a wrong, empty mask.
+            mask = np.where(roi & (1 << ci), np.uint8(255), np.uint8(0))
             b = _contour_boxes(mask)[0]
+            if len(b) == 0:
+                continue
             count = cv2.countNonZero(mask)
             span = (b[:, 2].max() - b[:, 0].min() + 1) * (b[:, 3].max() - b[:, 1].min() + 1)
             parts[ci] = (b, count, count / span)
+    if not parts:
+        return np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
     main = max(parts, key=lambda c: parts[c][2])
     main_box, main_count, _ = parts[main]
     boxes, colors = [main_box], [np.full(len(main_box), main, np.int64)]

@@ -8,6 +8,18 @@ K. The file is OpenCV ``FileStorage`` YAML with keys ``image_width``,
 ``image_height``, ``camera_matrix``, ``dist_coeffs``, ``rvec``, ``tvec``,
 readable by ``cv2.FileStorage`` and usable as is with ``cv2.projectPoints``.
 
+Limits (a file or value beyond them raises :class:`CalibrationError`, as does
+anything else unusable: a key missing, a string for a number, NaN or inf, a
+matrix of another shape): image sides 1–:data:`MAX_IMAGE_SIDE_PX` px; the camera
+matrix ``fx s cx; 0 fy cy; 0 0 1`` with ``fx, fy > 0`` and every entry at most
+:data:`MAX_FOCAL_PX` in size; distortion coefficients at most
+:data:`MAX_DISTORTION` in size; ``‖rvec‖ ≤`` :data:`MAX_ROTATION_RAD`; ``|tvec|``
+components at most :data:`MAX_TRANSLATION_M`.
+
+The file may also say which field the camera looks at: an optional key
+``field`` naming one of :data:`FIELD_NAMES` (vision rejects detections outside
+that field's walls, :mod:`vision.detect`); other tools reading the file ignore it.
+
 Back-projection to a plane (what vision does for every blob): undistort the
 pixel to a normalised ray ``d_c = (x, y, 1)``, turn it into the world frame
 ``d = Rᵀ·d_c`` from the camera centre ``C = −Rᵀ·t``, and intersect it with
@@ -18,6 +30,7 @@ the plane ``z = h`` (the marker plane at robot height, or the floor):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -25,27 +38,54 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from vision.filestorage import open_for_reading, open_for_writing
+from vision.errors import InputError
+from vision.field import Field
+from vision.filestorage import StorageReader, open_for_writing
 
 REQUIRED_KEYS: tuple[str, ...] = ("image_width", "image_height", "camera_matrix",
                                   "dist_coeffs", "rvec", "tvec")
+
+MAX_IMAGE_SIDE_PX = 32768
+"""Largest image width or height a calibration may state, px."""
+
+MAX_FOCAL_PX = 1.0e6
+"""Largest magnitude of a camera-matrix entry (focal lengths, principal point, skew), px."""
+
+MAX_DISTORTION = 1.0e3
+"""Largest magnitude of a distortion coefficient."""
+
+MAX_ROTATION_RAD = 4.0 * math.pi
+"""Largest length of the Rodrigues vector ``rvec``, rad (any rotation has one ≤ π)."""
+
+MAX_TRANSLATION_M = 1.0e3
+"""Largest magnitude of a ``tvec`` component, m (a camera within a kilometre of the field)."""
+
+FIELD_NAMES: dict[str, Callable[[], Field]] = {
+    "lab": Field.lab, "division_a": Field.division_a, "division_b": Field.division_b}
+"""Fields a calibration file's optional ``field`` key may name (vision.field presets)."""
 
 
 _UNDISTORT_CRITERIA = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 40, 1e-12)
 """Iterate the inverse distortion to 1e-12 in normalised units (≪ 1 µm on the field)."""
 
 
-class CalibrationError(ValueError):
+class CalibrationError(InputError):
     """A calibration file or value that cannot be used (names the key or the sizes)."""
 
 
 def _as_tuple(values: np.ndarray | list[float] | tuple[float, ...], n: int,
-              name: str) -> tuple[float, ...]:
-    arr = np.asarray(values, dtype=np.float64).reshape(-1)
+              name: str, limit: float) -> tuple[float, ...]:
+    try:
+        arr = np.asarray(values, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise CalibrationError(f"{name}: expected {n} numbers, got {values!r:.80}") from None
     if arr.size != n:
         raise CalibrationError(f"{name}: expected {n} values, got {arr.size}")
     if not np.all(np.isfinite(arr)):
         raise CalibrationError(f"{name}: values must be finite")
+    if np.any(np.abs(arr) > limit):
+        raise CalibrationError(f"{name}: values must be at most {limit:g} in size, got "
+                               f"{float(np.abs(arr).max()):g}")
     return tuple(float(v) for v in arr)
 
 
@@ -59,6 +99,11 @@ class CameraCalibration:
         dist_coeffs: k1, k2, p1, p2, k3.
         rvec: Rodrigues rotation world → camera.
         tvec: translation world → camera, m.
+        field_name: the field the camera looks at (a key of :data:`FIELD_NAMES`), or
+            None when the file does not say.
+
+    Raises:
+        CalibrationError: a value beyond the limits of the module docstring.
     """
 
     image_width: int
@@ -67,24 +112,42 @@ class CameraCalibration:
     dist_coeffs: tuple[float, ...]
     rvec: tuple[float, ...]
     tvec: tuple[float, ...]
+    field_name: str | None = None
 
     def __post_init__(self) -> None:
         for name in ("image_width", "image_height"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
                 raise CalibrationError(f"{name}: must be a positive integer, got {value!r}")
+            if value > MAX_IMAGE_SIDE_PX:
+                raise CalibrationError(f"{name}: at most {MAX_IMAGE_SIDE_PX} px, got {value}")
             object.__setattr__(self, name, int(value))
         object.__setattr__(self, "camera_matrix", _as_tuple(self.camera_matrix, 9,
-                                                            "camera_matrix"))
-        object.__setattr__(self, "dist_coeffs", _as_tuple(self.dist_coeffs, 5, "dist_coeffs"))
-        object.__setattr__(self, "rvec", _as_tuple(self.rvec, 3, "rvec"))
-        object.__setattr__(self, "tvec", _as_tuple(self.tvec, 3, "tvec"))
+                                                            "camera_matrix", MAX_FOCAL_PX))
+        object.__setattr__(self, "dist_coeffs", _as_tuple(self.dist_coeffs, 5, "dist_coeffs",
+                                                          MAX_DISTORTION))
+        object.__setattr__(self, "rvec", _as_tuple(self.rvec, 3, "rvec", MAX_ROTATION_RAD))
+        object.__setattr__(self, "tvec", _as_tuple(self.tvec, 3, "tvec", MAX_TRANSLATION_M))
         k = self.K
         if not (k[0, 0] > 0 and k[1, 1] > 0 and k[2, 2] == 1.0):
             raise CalibrationError("camera_matrix: needs fx > 0, fy > 0 and K[2][2] = 1")
+        if k[1, 0] != 0.0 or k[2, 0] != 0.0 or k[2, 1] != 0.0:
+            raise CalibrationError("camera_matrix: must be fx s cx; 0 fy cy; 0 0 1 (the "
+                                   "entries below the diagonal must be 0)")
+        if math.sqrt(sum(v * v for v in self.rvec)) > MAX_ROTATION_RAD:
+            raise CalibrationError(f"rvec: its length must be at most {MAX_ROTATION_RAD:.4g} "
+                                   "rad")
+        if self.field_name is not None and self.field_name not in FIELD_NAMES:
+            raise CalibrationError(f"field: must be one of {', '.join(FIELD_NAMES)}, got "
+                                   f"{self.field_name!r:.60}")
 
     # ------------------------------------------------------------------ arrays
     # Computed once per calibration (cached); treat the arrays as read-only.
+
+    @property
+    def field(self) -> Field | None:
+        """The field the file names (:data:`FIELD_NAMES`), None when it names none."""
+        return None if self.field_name is None else FIELD_NAMES[self.field_name]()
 
     @property
     def size(self) -> tuple[int, int]:
@@ -211,21 +274,31 @@ class CameraCalibration:
         fs.write("dist_coeffs", self.dist.reshape(1, 5))
         fs.write("rvec", np.array(self.rvec).reshape(3, 1))
         fs.write("tvec", np.array(self.tvec).reshape(3, 1))
+        if self.field_name is not None:
+            fs.write("field", self.field_name)
         fs.release()
 
     @classmethod
     def load(cls, path: str | Path) -> CameraCalibration:
-        """Read the YAML; a missing key raises CalibrationError naming it."""
-        fs = open_for_reading(path, "calibration file", CalibrationError)
-        values = {}
-        for key in REQUIRED_KEYS:
-            node = fs.getNode(key)
-            if node.empty():
-                fs.release()
-                raise CalibrationError(f"{path}: missing key '{key}'")
-            values[key] = int(node.real()) if key.startswith("image_") else node.mat()
-            if values[key] is None:
-                fs.release()
-                raise CalibrationError(f"{path}: key '{key}' is not a matrix")
-        fs.release()
-        return cls(**values)
+        """Read the YAML of DESIGN.md §6 (and the optional ``field``).
+
+        Raises:
+            vision.errors.MissingInputError: the file does not exist.
+            CalibrationError: anything else that makes it unusable, named in one line
+                (see the module docstring for the limits).
+        """
+        with StorageReader(path, "calibration file", CalibrationError) as r:
+            vectors = ((1, 5), (5, 1), (3, 1), (1, 3))
+            values = {
+                "image_width": r.integer("image_width", 1, MAX_IMAGE_SIDE_PX),
+                "image_height": r.integer("image_height", 1, MAX_IMAGE_SIDE_PX),
+                "camera_matrix": r.matrix("camera_matrix", ((3, 3),)),
+                "dist_coeffs": r.matrix("dist_coeffs", vectors[:2]),
+                "rvec": r.matrix("rvec", vectors[2:]),
+                "tvec": r.matrix("tvec", vectors[2:]),
+            }
+            field_name = r.string("field") if r.has("field") else None
+        try:
+            return cls(**values, field_name=field_name)
+        except CalibrationError as exc:
+            raise CalibrationError(f"{path}: {exc}") from None

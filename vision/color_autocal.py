@@ -1,7 +1,7 @@
 """Automatic colour calibration: a :class:`~vision.colors.ColorProfile` fitted to one frame.
 
 :func:`auto_calibrate` works in OpenCV's 8-bit HSV, the space of the profile's
-boxes (:mod:`vision.colors`), in five steps:
+boxes (:mod:`vision.colors`), in six steps:
 
 1. Candidate dots: for each class, a wide hue sector is thresholded at several
    value floors (so a pale dot on a grey top and a saturated dot on black are
@@ -13,8 +13,10 @@ boxes (:mod:`vision.colors`), in five steps:
    least two pink/green candidates of a plausible size lie at the standard
    pattern's corner distance (2.6 centre-dot radii, ±40 %); those corner dots
    are the pink and green samples. Orange samples are dot-like orange blobs
-   away from every robot. So green carpet texture, lines and furniture never
-   become samples: they are never arranged like a pattern.
+   away from every robot that stand out from their surroundings (a lit patch of
+   a brownish floor is dot-like at a high value floor but is the floor's colour).
+   So green carpet texture, lines and furniture never become samples: they are
+   never arranged like a pattern.
 3. Ranges: from the core pixels of each class's samples, the hue interval is the
    1–99 % spread plus a margin, the S and V floors half the median (about the
    level of a pixel half covered by the dot).
@@ -26,8 +28,13 @@ boxes (:mod:`vision.colors`), in five steps:
    edges) are not counted, because the blob filters discard them anyway; large
    regions (the carpet, the floor) are. Classes without samples start from
    :data:`DEFAULT_PROFILE` and are tightened against large regions only (a lone
-   ball must not narrow the orange class).
-5. Overlapping hue intervals of two classes are split between them.
+   ball must not narrow the orange class). Then floors rise until no dot-sized
+   clump of false pixels is left.
+5. Clearing of the background regions: the bounds move, exactly on the pixels,
+   until the box accepts no pixel at all of a large region (carpet, floor) of a
+   colour near the class, while every sample dot keeps most of its core
+   (:func:`_clear_background`; why in :func:`auto_calibrate`).
+6. Overlapping hue intervals of two classes are split between them.
 """
 
 from __future__ import annotations
@@ -353,6 +360,173 @@ def _harmless_pixels(planes: tuple[np.ndarray, np.ndarray, np.ndarray], rng: Hsv
     return harmless
 
 
+def _stands_out(planes: tuple[np.ndarray, np.ndarray, np.ndarray], color: str,
+                cands: _Candidates) -> np.ndarray:
+    """Which candidates differ from their surroundings: at most 30 % of a ring 2–3 radii
+    (at least 2–4 px) around each lies in the colour's wide sector at the lowest value
+    floor. A ball on the carpet does; a lit patch of a floor of the ball's hue (a brownish
+    wooden floor is a dull orange) does not, it is the same colour as its neighbours."""
+    keep = np.ones(len(cands), bool)
+    if len(cands) == 0:
+        return keep
+    sector = _sector_mask(planes, color, _V_LEVELS[0])
+    height, width = sector.shape
+    for i, (x, y, r) in enumerate(zip(cands.x, cands.y, cands.radius, strict=True)):
+        r_in, r_out = max(2.0 * r, r + 2.0), max(3.0 * r, r + 4.0)
+        x0, x1 = max(0, math.floor(x - r_out)), min(width, math.ceil(x + r_out) + 1)
+        y0, y1 = max(0, math.floor(y - r_out)), min(height, math.ceil(y + r_out) + 1)
+        yy, xx = np.mgrid[y0:y1, x0:x1]
+        d = np.hypot(xx - x, yy - y)
+        ring = (d >= r_in) & (d <= r_out)
+        if ring.any():
+            keep[i] = np.count_nonzero(sector[y0:y1, x0:x1][ring]) <= 0.3 * np.count_nonzero(ring)
+    return keep
+
+
+_RELAX_HUE = 15
+_RELAX_FLOOR = 0.6
+"""The relaxed box of :func:`_background_regions`: hue widened by 15 on each side, S and V
+floors at 0.6 of the class box's."""
+
+
+def _background_regions(planes: tuple[np.ndarray, np.ndarray, np.ndarray], rng: HsvRange,
+                        radius_px: int, max_dot_area: float) -> np.ndarray:
+    """Large regions (carpet, floor) whose colour is near the class box ``rng``.
+
+    The pixels of a relaxed box (:data:`_RELAX_HUE`, :data:`_RELAX_FLOOR`) that survive an
+    opening with a disc of ``radius_px`` and form components larger than any dot
+    (``max_dot_area``), grown back by the disc. Where noise lifts single pixels of such a
+    region into the class box, they lie inside it; the dots, lines and edges do not.
+    """
+    width = _hue_width(rng.h_min, rng.h_max)
+    if width + 2 * _RELAX_HUE >= 180:
+        h_min, h_max = 0, HUE_MAX
+    else:
+        h_min, h_max = (rng.h_min - _RELAX_HUE) % 180, (rng.h_max + _RELAX_HUE) % 180
+    relaxed = HsvRange(h_min, h_max, int(_RELAX_FLOOR * rng.s_min), 255,
+                       int(_RELAX_FLOOR * rng.v_min), 255)
+    k = 2 * radius_px + 1
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+    opened = cv2.morphologyEx(_mask(planes, relaxed), cv2.MORPH_OPEN, disc)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(opened, connectivity=8)
+    large = stats[:, cv2.CC_STAT_AREA] > max_dot_area
+    large[0] = False
+    return cv2.dilate((large[labels] * 255).astype(np.uint8), disc)
+
+
+_MIN_HUE_WIDTH, _MIN_SV_WIDTH = 6, 32
+_MAX_S_FLOOR, _MAX_V_FLOOR = 200, 220
+"""Limits of :func:`_clear_background` (as in :func:`_tighten`): the narrowest hue interval,
+S and V ranges it leaves and the highest floors it sets."""
+_KEEP_DOT_CORE, _KEEP_TRUTH = 0.75, 0.5
+"""Sample pixels :func:`_clear_background` must keep: of each dot's core (the disc of half
+its radius), of all the dots with their blurred rims."""
+_CORE_WEIGHT = 10.0
+"""What losing a core pixel costs :func:`_clear_background`, in rim pixels: a rim pixel,
+half dot, half black top, may look like the carpet; a core pixel is the dot (an
+over-exposed centre has a lower S than the rest of the dot, so an S floor would cut it)."""
+
+
+def _disc_labels(shape: tuple[int, int], cands: _Candidates, scale: float,
+                 extra_px: float = 0.0) -> np.ndarray:
+    """int32 image: i + 1 on the disc of candidate i (as :func:`_disc_mask`), 0 elsewhere."""
+    labels = np.zeros(shape, np.int32)
+    for i, (x, y, r) in enumerate(zip(cands.x, cands.y, cands.radius, strict=True)):
+        cv2.circle(labels, (round(x * 16), round(y * 16)),
+                   max(1, round((scale * r + extra_px) * 16)), i + 1, -1,
+                   lineType=cv2.LINE_8, shift=4)
+    return labels
+
+
+def _clear_background(hsv: np.ndarray, rng: HsvRange, region: np.ndarray,
+                      truth_mask: np.ndarray, core_labels: np.ndarray | None) -> HsvRange:
+    """Move the box's bounds until it accepts no pixel of a large background region.
+
+    Exact, on the pixels themselves (the tightening's histogram has 8-wide S and V bins and
+    tolerates a few false pixels). Each step moves one bound just past one or more of the
+    remaining background pixels: the move that loses the fewest sample pixels (a core
+    pixel counts :data:`_CORE_WEIGHT`) per background pixel removed (free moves first, the
+    one removing the most). A move is allowed only while every sample dot keeps
+    :data:`_KEEP_DOT_CORE` of its core pixels (``core_labels``: dot index + 1 per pixel)
+    and the class :data:`_KEEP_TRUTH` of its sample pixels, and the box stays within the
+    limits; the search ends when no background pixel is left or no move is allowed.
+    """
+    width = _hue_width(rng.h_min, rng.h_max)
+    shift = (90 - (rng.h_min + width // 2)) % 180  # the interval's centre to 90: no wrap
+    inside = _mask(cv2.split(hsv), rng)
+    sel = (inside > 0) & (region > 0) & (truth_mask == 0)
+    if not sel.any():
+        return rng
+
+    def pixels(mask: np.ndarray) -> np.ndarray:
+        px = hsv[mask].astype(np.int32)
+        px[:, 0] = (px[:, 0] + shift) % 180
+        return px
+
+    bg = pixels(sel)
+    truth = pixels((inside > 0) & (truth_mask > 0))
+    if core_labels is None:
+        core, dot = truth[:0], np.zeros(0, np.int64)
+    else:
+        in_core = (inside > 0) & (core_labels > 0)
+        core, dot = pixels(in_core), core_labels[in_core].astype(np.int64) - 1
+    n_dots = int(dot.max()) + 1 if len(dot) else 0
+    need_dot = _KEEP_DOT_CORE * np.bincount(dot, minlength=n_dots)
+    need_truth = _KEEP_TRUTH * len(truth)
+    lo = np.array([(rng.h_min + shift) % 180, rng.s_min, rng.v_min])
+    hi = np.array([lo[0] + width - 1, rng.s_max, rng.v_max])
+    min_width = (_MIN_HUE_WIDTH, _MIN_SV_WIDTH, _MIN_SV_WIDTH)
+    max_floor = (HUE_MAX, _MAX_S_FLOOR, _MAX_V_FLOOR)
+    while len(bg):
+        best = None
+        kept_dot = np.bincount(dot, minlength=n_dots)
+        for ch in range(3):
+            values = np.unique(bg[:, ch])
+            sorted_bg, sorted_t, sorted_c = (np.sort(a[:, ch]) for a in (bg, truth, core))
+            per_dot = [np.sort(core[dot == d, ch]) for d in range(n_dots)]
+            for upper in (False, True):
+                # Moving the bound just past a value removes every background pixel beyond it.
+                if upper:
+                    bounds = values - 1
+                    bounds = bounds[bounds - lo[ch] + 1 >= min_width[ch]]
+                else:
+                    bounds = values + 1
+                    bounds = bounds[(hi[ch] - bounds + 1 >= min_width[ch])
+                                    & (bounds <= max_floor[ch])]
+                if len(bounds) == 0:
+                    continue
+
+                def lost(arr: np.ndarray, b: np.ndarray = bounds, up: bool = upper) -> np.ndarray:
+                    if up:
+                        return len(arr) - np.searchsorted(arr, b, side="right")
+                    return np.searchsorted(arr, b, side="left")
+
+                removed, lost_t = lost(sorted_bg), lost(sorted_t)
+                ok = (removed > 0) & (len(truth) - lost_t >= need_truth)
+                for d in range(n_dots):
+                    ok &= kept_dot[d] - lost(per_dot[d]) >= need_dot[d]
+                if not ok.any():
+                    continue
+                idx = np.flatnonzero(ok)
+                cost = (lost_t[idx] + _CORE_WEIGHT * lost(sorted_c)[idx]) / removed[idx]
+                k = np.lexsort((-removed[idx], cost))[0]
+                key = (float(cost[k]), -int(removed[idx[k]]))
+                if best is None or key < best[0]:
+                    best = (key, ch, upper, int(bounds[idx[k]]))
+        if best is None:
+            break
+        _, ch, upper, b = best
+        if upper:
+            hi[ch] = b
+            keep_bg, keep_t, keep_c = bg[:, ch] <= b, truth[:, ch] <= b, core[:, ch] <= b
+        else:
+            lo[ch] = b
+            keep_bg, keep_t, keep_c = bg[:, ch] >= b, truth[:, ch] >= b, core[:, ch] >= b
+        bg, truth, core, dot = bg[keep_bg], truth[keep_t], core[keep_c], dot[keep_c]
+    return HsvRange(int((lo[0] - shift) % 180), int((hi[0] - shift) % 180), int(lo[1]),
+                    int(hi[1]), int(lo[2]), int(hi[2]))
+
+
 def _split_overlaps(ranges: dict[str, HsvRange], sampled: set[str]) -> dict[str, HsvRange]:
     """Make the hue intervals of classes disjoint (a sampled class keeps its interval)."""
     out = dict(ranges)
@@ -394,6 +568,47 @@ def auto_calibrate(frame_bgr: np.ndarray, base: ColorProfile = DEFAULT_PROFILE) 
 
     ``base`` supplies the boxes of classes that have no samples in the frame
     (they are still tightened against the frame's background).
+
+    Carpet specks (fixed; audit over set-up frames of the simulated camera, seeds
+    0–39, both teams and a ball as in :func:`experiments.rig.lab_color_profile`).
+    Before, the classified frame held carpet pixels in the green class on 29 of 40
+    seeds (up to 480 px); with the floor outside the walls, 37 seeds had pixels far
+    from every marker in some class (yellow up to 207 px; orange 1 262–20 214 px on
+    4 seeds, with 52–609 false balls). Causes:
+
+    * The S and V floors start at half the dots' median (step 3), which for
+      marker green is the carpet's own brightness (the carpet is about 45 % of
+      the marker's V, with the same hue within a few units). The tightening
+      (step 4) then ignores every false pixel that an opening removes, because
+      the blob filters drop lines and edges; but the carpet's noise tail is
+      exactly such scattered pixels, so it never counted, and
+      :func:`_suppress_false_dots` only counts clumps of ≥ 5 px. Single pixels
+      and pairs of the carpet stayed in the class (on 10 seeds they made extra
+      blobs). The floor's hue tail reached yellow the same way.
+    * A lit patch of the wooden floor outside the walls (a dull orange: hue ≈ 15,
+      S ≈ 120–150) is dot-like at a high value floor, so it became an orange
+      "ball" sample; the orange box was then fitted to the floor itself.
+
+    Fix: a ball sample must stand out from its surroundings (:func:`_stands_out`),
+    and after the tightening :func:`_clear_background` removes, exactly (on the
+    pixels, not the 8-wide histogram bins) and greedily (fewest sample pixels lost
+    per background pixel removed), every pixel that belongs to a large region of
+    a colour near the class (:func:`_background_regions`: a relaxed box, ±15 hue,
+    floors × 0.6, opened, components larger than any dot), as long as every sample
+    dot keeps 75 % of its core pixels and the class half of its sample pixels (a
+    core pixel costs as much as ten rim pixels, so over-exposed dot centres, whose S
+    is lower, are not cut by an S floor). After it, no carpet or floor pixel is in
+    any class on the 40 seeds, every dot centre is still in its class, and the
+    pipeline finds the 8 robots, the ball and no other blob
+    (``tests/vision/test_color_autocal.py``); on the lab photos no carpet pixel
+    either, the same six robots and corner dots, only blobs off the robots fewer.
+    What it costs: marker green loses some dim rim pixels (a rim, half dot and half
+    black top, looks like the carpet). Blob centroids come from colour unmixing,
+    not from the mask, so poses hardly move: on ``smallsize reproduce --quick`` only
+    green's S and V floors change (80, 120 → 135, 138); results measured through the
+    camera move by ≤ 0.06° and ≤ 0.23 mm, the truth of the camera-calibrated modes
+    (``*_cc``, ``*_kc``) by ≤ 0.035° and ≤ 0.23 mm, and the vision-vs-truth RMS goes
+    0.142 → 0.140 mm, 0.080 → 0.076°.
     """
     check_bgr(frame_bgr)
     hsv = cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
@@ -434,6 +649,7 @@ def auto_calibrate(frame_bgr: np.ndarray, base: ColorProfile = DEFAULT_PROFILE) 
         else:
             keep &= orange.area >= 20
         orange = orange.take(keep)
+        orange = orange.take(_stands_out(planes, "orange", orange))
     samples["orange"] = orange
 
     radii = np.concatenate([samples[c].radius for c in COLOR_NAMES])
@@ -458,6 +674,9 @@ def auto_calibrate(frame_bgr: np.ndarray, base: ColorProfile = DEFAULT_PROFILE) 
                                     None if color in sampled else max_area)
         ignored = _BoxCounter(hsv, cv2.bitwise_and(harmless, cv2.bitwise_not(truth_mask)))
         rng = _tighten(rng, everything, ignored, truth, n_pixels)
-        ranges[color] = _suppress_false_dots(planes, rng, truth_mask, min_area)
+        rng = _suppress_false_dots(planes, rng, truth_mask, min_area)
+        region = _background_regions(planes, rng, open_px, max_area)
+        core = _disc_labels(shape, s, 0.5, 0.5) if color in sampled else None
+        ranges[color] = _clear_background(hsv, rng, region, truth_mask, core)
     ranges = _split_overlaps(ranges, sampled)
     return ColorProfile(**ranges)

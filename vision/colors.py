@@ -20,7 +20,6 @@ or fitted to one frame by :func:`vision.color_autocal.auto_calibrate`.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
@@ -28,7 +27,8 @@ import cv2
 import numpy as np
 
 from vision.color_lut import build_lut, lookup
-from vision.filestorage import open_for_reading, open_for_writing
+from vision.errors import InputError
+from vision.filestorage import StorageReader, open_for_writing
 
 COLOR_NAMES: tuple[str, ...] = ("blue", "yellow", "pink", "green", "orange")
 """The colour classes, in the order masks and profiles list them."""
@@ -37,7 +37,7 @@ HUE_MAX = 179
 """Largest hue value of OpenCV's 8-bit HSV (hue = degrees / 2)."""
 
 
-class ColorProfileError(ValueError):
+class ColorProfileError(InputError):
     """A colour profile file or value that cannot be used (names the key)."""
 
 
@@ -127,29 +127,28 @@ class ColorProfile:
 
     @classmethod
     def load(cls, path: str | Path) -> ColorProfile:
-        """Read a profile written by :meth:`save`; a missing key raises ColorProfileError."""
-        fs = open_for_reading(path, "colour profile", ColorProfileError)
-        try:
-            ranges = {}
+        """Read a profile written by :meth:`save`.
+
+        Raises:
+            vision.errors.MissingInputError: the file does not exist.
+            ColorProfileError: anything else that makes it unusable, named in one line: not
+                FileStorage, a missing colour or key, a value that is not an integer in
+                range (0–179 for hue, 0–255 otherwise), a min above its max.
+        """
+        ranges = {}
+        with StorageReader(path, "colour profile", ColorProfileError) as r:
             for color in COLOR_NAMES:
-                node = fs.getNode(color)
-                if node.empty() or not node.isMap():
-                    raise ColorProfileError(f"{path}: missing key '{color}'")
-                values = {}
-                for f in fields(HsvRange):
-                    sub = node.getNode(f.name)
-                    if sub.empty():
-                        raise ColorProfileError(f"{path}: missing key '{color}.{f.name}'")
-                    number = sub.real()
-                    if number != math.floor(number):
-                        raise ColorProfileError(f"{path}: '{color}.{f.name}' is not an integer")
-                    values[f.name] = int(number)
+                node = r.node(color)
+                if node is None or not node.isMap():
+                    raise ColorProfileError(f"{path}: missing key '{color}' (a map of "
+                                            "h/s/v min/max)")
+                values = {f.name: r.integer(f"{color}.{f.name}", 0,
+                                            HUE_MAX if f.name.startswith("h_") else 255)
+                          for f in fields(HsvRange)}
                 try:
                     ranges[color] = HsvRange(**values)
                 except ColorProfileError as exc:
                     raise ColorProfileError(f"{path}: '{color}': {exc}") from None
-        finally:
-            fs.release()
         return cls(**ranges)
 
 

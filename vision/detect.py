@@ -33,6 +33,18 @@ Robots (:func:`detect_robots`):
 Balls (:func:`detect_balls`): orange blobs of a ball's size (43 mm when
 calibrated), not on a detected robot, the largest first; x_m, y_m on the plane
 through the ball's centre (z = 21.5 mm).
+
+Off the field (:func:`reject_off_field`): robots and balls outside the field are
+left out and counted. With a calibration the field is a :class:`vision.field.Field`
+(the one the calibration file names, else the one the caller gives, else
+:data:`DEFAULT_FIELD`): a detection is on it when ``|x| ≤ L/2 + b + m`` and
+``|y| ≤ W/2 + b + m`` (the walls' inner faces, playing area plus boundary,
+with the slack ``m =`` :data:`OFF_FIELD_MARGIN_M`). Without one it is the
+carpet seen in the image (:func:`find_carpet`): the convex hull of the largest
+connected carpet-green region, when that covers at least
+:data:`CARPET_MIN_SHARE` of the image; a detection is on it when its pixel
+centre lies inside the hull or within :data:`CARPET_MARGIN` of the image's
+larger side of it. Without a carpet nothing is rejected.
 """
 
 from __future__ import annotations
@@ -41,12 +53,13 @@ import itertools
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from vision.blobs import BlobSet
 from vision.calibration import CameraCalibration
 from vision.colors import COLOR_NAMES
-from vision.field import BALL_RADIUS_M
+from vision.field import BALL_RADIUS_M, Field
 from vision.pattern import (
     CENTER_DOT_RADIUS_M,
     COLORS_TO_ID,
@@ -377,3 +390,109 @@ def detect_balls(blobs: BlobSet, robots: tuple[RobotDetection, ...] = (),
             balls.append(BallDetection(float(px[i, 0]), float(px[i, 1]), float(area[i]),
                                        float(quality[i])))
     return tuple(balls)
+
+
+# ----------------------------------------------------------------- off the field
+
+DEFAULT_FIELD = Field.division_a()
+"""The field of a calibration that names none, when the caller gives none either: the
+league's largest, so that nothing on any league field is rejected."""
+
+OFF_FIELD_MARGIN_M = 0.05
+"""Slack outside the walls' inner faces before a calibrated detection is off the field, m
+(measurement error; a robot's or ball's centre never comes closer than its radius)."""
+
+CARPET_HUE = (35, 90)
+"""Hue range of a carpet (OpenCV 8-bit HSV: 70°–180°, green, as the rules ask)."""
+
+CARPET_MIN_SV = (50, 30)
+"""Least saturation and value of a carpet pixel (leaves grey, white and black out)."""
+
+CARPET_WORK_WIDTH_PX = 480
+"""The carpet is looked for in a copy of the image scaled down to this width, px."""
+
+CARPET_MIN_SHARE = 0.1
+"""Least share of the image the carpet must cover to be used."""
+
+CARPET_MARGIN = 0.01
+"""Slack outside the carpet's hull, as a share of the image's larger side (19 px at 1920)."""
+
+
+def find_carpet(frame_bgr: np.ndarray) -> np.ndarray | None:
+    """The carpet's outline in the image: the convex hull (N, 2), px, of the largest
+    connected carpet-coloured region; None when that covers less than
+    :data:`CARPET_MIN_SHARE` of the image.
+
+    Carpet-coloured: hue in :data:`CARPET_HUE`, saturation and value at least
+    :data:`CARPET_MIN_SV`, in a copy scaled to :data:`CARPET_WORK_WIDTH_PX` wide and
+    closed by 5 px (bridging the painted lines, which split the carpet, but not a wall).
+    """
+    h, w = frame_bgr.shape[:2]
+    scale = min(1.0, CARPET_WORK_WIDTH_PX / w)
+    small = frame_bgr if scale == 1.0 else cv2.resize(
+        frame_bgr, (max(1, round(w * scale)), max(1, round(h * scale))),
+        interpolation=cv2.INTER_AREA)
+    hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
+    mask = cv2.inRange(hsv, (CARPET_HUE[0], CARPET_MIN_SV[0], CARPET_MIN_SV[1]),
+                       (CARPET_HUE[1], 255, 255))
+    mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE,
+                            cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5)))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if n < 2:
+        return None
+    biggest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    if stats[biggest, cv2.CC_STAT_AREA] < CARPET_MIN_SHARE * mask.size:
+        return None
+    points = cv2.findNonZero((labels == biggest).astype(np.uint8))
+    hull = cv2.convexHull(points).reshape(-1, 2).astype(np.float64)
+    # Pixel centres of the small image back onto the full one.
+    sx, sy = w / small.shape[1], h / small.shape[0]
+    return np.column_stack([(hull[:, 0] + 0.5) * sx - 0.5, (hull[:, 1] + 0.5) * sy - 0.5])
+
+
+def _on_field(x_m: float | None, y_m: float | None, field: Field, margin_m: float) -> bool:
+    if x_m is None or y_m is None:
+        return True  # nothing to judge by (uncalibrated)
+    return (math.isfinite(x_m) and math.isfinite(y_m)
+            and abs(x_m) <= field.wall_half_length_m + margin_m
+            and abs(y_m) <= field.wall_half_width_m + margin_m)
+
+
+def _on_carpet(pixel_x: float, pixel_y: float, hull: np.ndarray, margin_px: float) -> bool:
+    contour = hull.astype(np.float32).reshape(-1, 1, 2)
+    return cv2.pointPolygonTest(contour, (float(pixel_x), float(pixel_y)), True) >= -margin_px
+
+
+def reject_off_field(robots: tuple[RobotDetection, ...], balls: tuple[BallDetection, ...], *,
+                     field: Field | None = None, carpet: np.ndarray | None = None,
+                     image_size: tuple[int, int] | None = None,
+                     margin_m: float = OFF_FIELD_MARGIN_M) -> tuple[
+        tuple[RobotDetection, ...], tuple[BallDetection, ...], int, int]:
+    """The robots and balls on the field, and how many of each were not (module docstring).
+
+    ``field`` judges calibrated positions (x_m, y_m) against its walls; else ``carpet``
+    (a hull from :func:`find_carpet`; ``image_size`` (width, height) sets its margin)
+    judges pixel centres; with neither everything is kept. Order is kept.
+    """
+    if field is not None:
+        def keep_robot(r: RobotDetection) -> bool:
+            return _on_field(r.x_m, r.y_m, field, margin_m)
+
+        def keep_ball(b: BallDetection) -> bool:
+            return _on_field(b.x_m, b.y_m, field, margin_m)
+    elif carpet is not None:
+        if image_size is None:
+            raise ValueError("reject_off_field: a carpet needs the image size")
+        margin_px = CARPET_MARGIN * max(image_size)
+
+        def keep_robot(r: RobotDetection) -> bool:
+            return _on_carpet(r.pixel_x, r.pixel_y, carpet, margin_px)
+
+        def keep_ball(b: BallDetection) -> bool:
+            return _on_carpet(b.pixel_x, b.pixel_y, carpet, margin_px)
+    else:
+        return robots, balls, 0, 0
+    kept_robots = tuple(r for r in robots if keep_robot(r))
+    kept_balls = tuple(b for b in balls if keep_ball(b))
+    return (kept_robots, kept_balls, len(robots) - len(kept_robots),
+            len(balls) - len(kept_balls))

@@ -7,7 +7,14 @@
          → marker plane                 vision.blobs.to_plane           x_m, y_m (calibrated)
       3. robots                         vision.detect.detect_robots     RobotDetection
       4. balls                          vision.detect.detect_balls      BallDetection
+      5. off the field                  vision.detect.reject_off_field  (counted, left out)
       → FrameDetections
+
+Stage 5 keeps what lies on the field: with a calibration, inside the walls of the
+field the calibration names (else the pipeline's ``field``, else
+:data:`vision.detect.DEFAULT_FIELD`); without one, on the carpet found in the
+image (:func:`vision.detect.find_carpet`). ``FrameDetections.rejected_robots``
+and ``rejected_balls`` count what it left out.
 
 Distortion is handled in one of two ways. ``undistort="points"`` (default):
 blobs are found in the captured image and only their centroids are undistorted
@@ -29,12 +36,22 @@ import cv2
 import numpy as np
 
 from vision.blobs import BlobSet, SizeFilter, find_blobs, to_plane
-from vision.calibration import CameraCalibration
+from vision.calibration import MAX_IMAGE_SIDE_PX, CalibrationError, CameraCalibration
 from vision.color_autocal import auto_calibrate
 from vision.colors import ColorProfile, check_bgr, classify
-from vision.detect import DEFAULT_PATTERN, PatternConfig, detect_balls, detect_robots
+from vision.detect import (
+    DEFAULT_FIELD,
+    DEFAULT_PATTERN,
+    PatternConfig,
+    detect_balls,
+    detect_robots,
+    find_carpet,
+    reject_off_field,
+)
+from vision.errors import FrameError
+from vision.field import Field
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DOT_RADIUS_M
-from vision.types import FrameDetections
+from vision.types import BallDetection, FrameDetections, RobotDetection
 
 UNDISTORT_MODES = ("points", "frame")
 
@@ -63,25 +80,36 @@ class VisionPipeline:
         robot_height_m: height of the marker plane (robot tops) above the floor, m.
         undistort: "points" (undistort blob centroids) or "frame" (remap the frame).
         pattern: tolerances of the pattern match.
+        field: the field whose walls bound calibrated detections when the calibration
+            names none (default :data:`vision.detect.DEFAULT_FIELD`); unused without a
+            calibration (the carpet in the image bounds them then).
+
+    Raises:
+        ValueError: a bad argument; vision.calibration.CalibrationError when the
+            calibration puts the camera at or below the marker plane.
     """
 
     def __init__(self, calibration: CameraCalibration | None,
                  profile: ColorProfile | None = None, robot_height_m: float = 0.14,
-                 undistort: str = "points", pattern: PatternConfig = DEFAULT_PATTERN):
+                 undistort: str = "points", pattern: PatternConfig = DEFAULT_PATTERN,
+                 field: Field | None = None):
         if undistort not in UNDISTORT_MODES:
             raise ValueError(f"undistort: must be one of {UNDISTORT_MODES}, got {undistort!r}")
         if undistort == "frame" and calibration is None:
             raise ValueError("undistort='frame' needs a calibration")
         if not (math.isfinite(robot_height_m) and robot_height_m >= 0.0):
             raise ValueError(f"robot_height_m: must be finite and ≥ 0, got {robot_height_m!r}")
-        if calibration is not None and robot_height_m >= calibration.camera_center_m[2]:
-            raise ValueError(f"robot_height_m {robot_height_m} is not below the camera "
-                             f"({calibration.camera_center_m[2]:.3f} m)")
+        if calibration is not None and not robot_height_m < calibration.camera_center_m[2]:
+            raise CalibrationError(f"robot_height_m {robot_height_m} is not below the camera "
+                                   f"({calibration.camera_center_m[2]:.3f} m)")
         self.calibration = calibration
         self.profile = profile
         self.robot_height_m = float(robot_height_m)
         self.undistort = undistort
         self.pattern = pattern
+        self.field: Field | None = None
+        if calibration is not None:
+            self.field = calibration.field or field or DEFAULT_FIELD
         self._maps = None
         if undistort == "frame":
             assert calibration is not None
@@ -91,8 +119,14 @@ class VisionPipeline:
 
     def process(self, frame_bgr: np.ndarray, frame_index: int = 0,
                 t_s: float = 0.0) -> FrameDetections:
-        """Detections in one frame (BGR uint8, the calibration's size)."""
-        check_bgr(frame_bgr)
+        """Detections in one frame (BGR uint8, the calibration's size).
+
+        Raises:
+            vision.errors.FrameError: not an H × W × 3 uint8 image of at least 2 × 2 px.
+            vision.calibration.CalibrationError: a frame of another size than the
+                calibration's.
+        """
+        check_frame(frame_bgr)
         height, width = frame_bgr.shape[:2]
         cal = self.calibration
         if cal is not None:
@@ -107,7 +141,21 @@ class VisionPipeline:
         blobs = self._on_marker_plane(find_blobs(image, masks, size))  # 2. blobs (→ plane)
         robots = detect_robots(blobs, cal, h, self.pattern)         # 3. robots
         balls = detect_balls(blobs, robots, cal, h, self.pattern)   # 4. balls
-        return FrameDetections(int(frame_index), float(t_s), robots, balls, blobs.to_blobs())
+        robots, balls, off_robots, off_balls = self._on_field(image, robots, balls)  # 5.
+        return FrameDetections(int(frame_index), float(t_s), robots, balls, blobs.to_blobs(),
+                               off_robots, off_balls)
+
+    def _on_field(self, image: np.ndarray, robots: tuple[RobotDetection, ...],
+                  balls: tuple[BallDetection, ...]) -> tuple[
+            tuple[RobotDetection, ...], tuple[BallDetection, ...], int, int]:
+        """Stage 5: the robots and balls on the field and the counts of those off it."""
+        if self.calibration is not None:
+            return reject_off_field(robots, balls, field=self.field)
+        if not robots and not balls:
+            return robots, balls, 0, 0
+        carpet = find_carpet(image)
+        return reject_off_field(robots, balls, carpet=carpet,
+                                image_size=(image.shape[1], image.shape[0]))
 
     def _undistorted(self, frame_bgr: np.ndarray) -> np.ndarray:
         """The frame remapped onto the undistorted image (undistort="frame"), else itself."""
@@ -130,6 +178,18 @@ class VisionPipeline:
         px = cal.project(np.column_stack([blobs.x_m, blobs.y_m,
                                           np.full(len(blobs), self.robot_height_m)]))
         return replace(blobs, x=px[:, 0], y=px[:, 1])
+
+
+def check_frame(frame_bgr: np.ndarray) -> None:
+    """FrameError unless ``frame_bgr`` is an H × W × 3 uint8 array of at least 2 × 2 px
+    and at most :data:`vision.calibration.MAX_IMAGE_SIDE_PX` a side."""
+    try:
+        check_bgr(frame_bgr)
+    except ValueError as exc:
+        raise FrameError(str(exc)) from None
+    if max(frame_bgr.shape[:2]) > MAX_IMAGE_SIDE_PX:
+        raise FrameError(f"frame: image too large ({frame_bgr.shape[1]}×{frame_bgr.shape[0]}; "
+                         f"at most {MAX_IMAGE_SIDE_PX} px a side)")
 
 
 _DRAW_COLORS = {"blue": (255, 80, 0), "yellow": (0, 230, 255), "pink": (200, 60, 255),

@@ -5,10 +5,15 @@
 :func:`track_video` opens the video, checks it against its calibration and
 returns a :class:`VideoTracking`. Iterating that yields one
 :class:`TrackedFrame` per decoded frame, computed as it is asked for, so a long
-video is never held in memory; afterwards :attr:`VideoTracking.frames` and
-:attr:`VideoTracking.skipped_frames` tell how much of it was used. Both
-``smallsize vision track`` (every robot to a pose CSV) and ``smallsize measure``
-(one robot's measured poses) are this loop.
+video is never held in memory; afterwards :attr:`VideoTracking.frames`,
+:attr:`VideoTracking.counts` (:class:`vision.io.MediaCounts`: frames skipped and
+suspect, and why) and :attr:`VideoTracking.bad_share` tell how much of it was
+used. Both ``smallsize vision track`` (every robot to a pose CSV) and
+``smallsize measure`` (one robot's measured poses) are this loop.
+
+A video with more than :data:`MAX_BAD_SHARE` of its frames skipped or suspect
+is not to be trusted for measurement (:meth:`VideoTracking.check_media` raises
+then): its poses are written, but the command exits non-zero.
 """
 
 from __future__ import annotations
@@ -24,12 +29,18 @@ import numpy as np
 
 from vision.calibration import CalibrationError, CameraCalibration
 from vision.colors import ColorProfile
-from vision.io import PoseRow, VideoReader
+from vision.errors import MissingInputError
+from vision.field import Field
+from vision.io import MediaCounts, MediaError, PoseRow, VideoReader
 from vision.tracker import RobotTracker
 from vision.types import TrackedRobot
 
 if TYPE_CHECKING:
     from vision.pipeline import VisionPipeline
+
+MAX_BAD_SHARE = 0.01
+"""Largest share of a video's frames that may be skipped or suspect (1 %) before the video
+counts as corrupted (:meth:`VideoTracking.check_media`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,10 +87,45 @@ class VideoTracking:
         self.frames = 0
 
     @property
+    def counts(self) -> MediaCounts:
+        """Frames used, skipped and suspect, and why (:class:`vision.io.MediaCounts`); final
+        once the iteration has ended."""
+        return self._reader.counts
+
+    @property
     def skipped_frames(self) -> int:
         """Frames that could not be used (see :class:`vision.io.VideoReader`); final once
         the iteration has ended."""
-        return self._reader.skipped_frames
+        return self._reader.counts.skipped
+
+    @property
+    def suspect_frames(self) -> int:
+        """Frames used but doubted (timestamp jumps); final once the iteration has ended."""
+        return self._reader.counts.suspect
+
+    @property
+    def bad_frames(self) -> int:
+        """Skipped and suspect frames."""
+        return self._reader.counts.bad
+
+    @property
+    def bad_share(self) -> float:
+        """bad_frames / all frames of the video (0 before any)."""
+        return self._reader.counts.bad_share
+
+    def media_summary(self) -> str:
+        """One line: ``"N frames tracked, S skipped (why)[, U suspect (why)], F fps"`` (the
+        words ``vision track`` prints)."""
+        return (f"{self.frames} frames tracked, {self.counts.summary()}, {self.fps:g} fps")
+
+    def check_media(self, max_bad_share: float = MAX_BAD_SHARE) -> None:
+        """MediaError naming the video and the counts when more than ``max_bad_share`` of
+        its frames were skipped or suspect (call after the iteration)."""
+        c = self.counts
+        if c.bad_share > max_bad_share:
+            raise MediaError(f"{self.video}: {c.bad} of {c.total} frames "
+                             f"({100.0 * c.bad_share:.1f} %) skipped or suspect, more than "
+                             f"{100.0 * max_bad_share:g} %: {c.summary()}")
 
     def __iter__(self) -> Iterator[TrackedFrame]:
         if self._started:
@@ -96,7 +142,7 @@ class VideoTracking:
 def track_video(video_path: str | Path, calibration_path: str | Path, *,
                 colors: str | Path | None = None, robot_height_m: float = 0.14,
                 undistort: str = "points", timeout_s: float = 0.5,
-                prefetch: bool = False) -> VideoTracking:
+                prefetch: bool = False, field: Field | None = None) -> VideoTracking:
     """Open a video for tracking with :class:`vision.pipeline.VisionPipeline` and
     :class:`vision.tracker.RobotTracker`; iterate the result for the tracked frames.
 
@@ -112,12 +158,14 @@ def track_video(video_path: str | Path, calibration_path: str | Path, *,
         timeout_s: the tracker drops a robot after this long without a measurement, s.
         prefetch: decode frames in a background thread, a few ahead, so decoding
             (FFmpeg releases the GIL) overlaps detection; the frames are the same.
+        field: the field whose walls bound the detections when the calibration names
+            none (:class:`vision.pipeline.VisionPipeline`).
 
     The files are read in this order, and the first problem raises (its message
     names the file): calibration, video, their sizes, colour profile.
 
-    Raises:
-        OSError: a missing calibration or colour profile file.
+    Raises (all :class:`vision.errors.InputError`):
+        vision.errors.MissingInputError: a missing calibration or colour profile file.
         vision.calibration.CalibrationError: an unusable calibration, or a video of
             another size than it.
         vision.io.MediaError: a missing or undecodable video.
@@ -132,12 +180,13 @@ def track_video(video_path: str | Path, calibration_path: str | Path, *,
     profile = None
     if colors is not None:
         if not Path(colors).is_file():
-            raise FileNotFoundError(f"{colors}: no such file")
+            raise MissingInputError(f"{colors}: no such file")
         profile = ColorProfile.load(colors)
     from vision.pipeline import VisionPipeline  # after the input checks: the heavy part
 
+    extra = {} if field is None else {"field": field}
     pipeline = VisionPipeline(calibration, profile=profile, robot_height_m=robot_height_m,
-                              undistort=undistort)
+                              undistort=undistort, **extra)
     tracker = RobotTracker(frame_period_s=1.0 / reader.fps, timeout_s=timeout_s)
     return VideoTracking(reader, pipeline, tracker, prefetch)
 

@@ -92,6 +92,8 @@ class FrameDetections:
         balls: balls.
         blobs: every marker-colour blob (for the tracker's recovery of robots
             whose pattern is incomplete).
+        rejected_robots, rejected_balls: robots and balls found outside the field and
+            left out of ``robots`` and ``balls`` (:func:`vision.detect.reject_off_field`).
     """
 
     frame_index: int
@@ -99,6 +101,13 @@ class FrameDetections:
     robots: tuple[RobotDetection, ...]
     balls: tuple[BallDetection, ...]
     blobs: tuple[Blob, ...]
+    rejected_robots: int = 0
+    rejected_balls: int = 0
+
+    @property
+    def rejected_off_field(self) -> int:
+        """Robots and balls left out because they were outside the field."""
+        return self.rejected_robots + self.rejected_balls
 
 
 @dataclass(frozen=True, slots=True)

@@ -12,6 +12,7 @@ thin and call library functions:
 * :mod:`.vision` — ``vision calibrate|detect|track|evaluate``
 * :mod:`.config` — ``config dump|check``
 * :mod:`.firmware` — ``firmware config`` (the C controller's constants)
+* :mod:`.fuzz` — ``fuzz TARGET --seconds N`` (fuzzing every reader of outside data)
 
 Exit codes: 0 success, 2 bad input or output (one line on stderr,
 ``smallsize CMD: --flag: reason``; usage errors too), 130 interrupted (Ctrl-C or
@@ -35,6 +36,7 @@ from experiments.cli import (
     calibrate,
     config,
     firmware,
+    fuzz,
     match,
     measure,
     reproduce,
@@ -63,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     vision.register(sub)
     config.register(sub)
     firmware.register(sub)
+    fuzz.register(sub)
     return parser
 
 

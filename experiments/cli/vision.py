@@ -253,7 +253,7 @@ def _read_image(path: str) -> np.ndarray | None:
     return cv2.imdecode(data, cv2.IMREAD_COLOR)
 
 
-def detections_to_json(det: FrameDetections, calibrated: bool) -> dict[str, list[dict]]:
+def detections_to_json(det: FrameDetections, calibrated: bool) -> dict[str, object]:
     """The JSON document of ``vision detect --json`` (metric keys only when calibrated)."""
     robots = []
     for r in det.robots:
@@ -275,11 +275,13 @@ def detections_to_json(det: FrameDetections, calibrated: bool) -> dict[str, list
             ball["x_m"] = None if b.x_m is None else round(b.x_m, 5)
             ball["y_m"] = None if b.y_m is None else round(b.y_m, 5)
         balls.append(ball)
-    return {"robots": robots, "balls": balls}
+    return {"robots": robots, "balls": balls, "rejected_off_field": det.rejected_off_field}
 
 
 def _table(image: str, det: FrameDetections, calibrated: bool, auto: bool) -> str:
-    lines = [f"{image}: {len(det.robots)} robot(s), {len(det.balls)} ball(s)"
+    off = (f", {det.rejected_off_field} off the field left out" if det.rejected_off_field
+           else "")
+    lines = [f"{image}: {len(det.robots)} robot(s), {len(det.balls)} ball(s){off}"
              f"{' (automatic colour calibration)' if auto else ''}"]
     head = f"  {'team':6s} {'id':>3s} {'pixel_x':>8s} {'pixel_y':>8s} {'conf':>5s}"
     if calibrated:
@@ -366,11 +368,11 @@ def _cmd_track(args: argparse.Namespace) -> int:
     rate = frames / elapsed if elapsed > 0 else math.inf
     per_frame = (f"{np.mean(counts):.2f} (min {min(counts)}, max {max(counts)})" if counts
                  else "0")
-    print(f"{args.video}: {frames} frames tracked, {tracking.skipped_frames} skipped, "
-          f"{tracking.fps:g} fps")
+    print(f"{args.video}: {tracking.media_summary()}")
     print(f"robots per frame: {per_frame}; {n_rows} rows")
     print(f"{rate:.1f} frames/s")
     print(f"wrote {out}")
+    tracking.check_media()  # more than vision.track.MAX_BAD_SHARE bad frames: exit 2
     return EXIT_OK
 
 

@@ -1,4 +1,5 @@
 import json
+import math
 
 import pytest
 
@@ -17,8 +18,10 @@ def test_bench_control_json(capsys):
     assert main(["bench", "control", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data["step_us"]) == {"encoder", "fusion", "kalman"}
-    # Sanity: a step costs more than nothing and far less than the 7.14 ms budget.
-    assert all(0.1 < v < 7142.0 for v in data["step_us"].values())
+    # What the bench reports, not how fast (benches measure, tests do not time): a
+    # finite, positive cost per step for each mode.
+    assert all(isinstance(v, float) and math.isfinite(v) and v > 0
+               for v in data["step_us"].values())
 
 
 def test_config_dump_and_check(tmp_path, capsys):

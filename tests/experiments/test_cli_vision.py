@@ -345,7 +345,7 @@ def test_cli_json_without_and_with_calibration(capsys, scene_png):
     code, out, err = _cli(capsys, image, "--json")
     assert code == 0 and err == ""
     doc = json.loads(out)
-    assert set(doc) == {"robots", "balls"}
+    assert set(doc) == {"robots", "balls", "rejected_off_field"}
     assert sorted((r["team"], r["robot_id"]) for r in doc["robots"]) == [("blue", 3),
                                                                           ("yellow", 14)]
     assert all(set(r) == {"team", "robot_id", "pixel_x", "pixel_y", "confidence"}

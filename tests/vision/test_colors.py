@@ -1,4 +1,5 @@
-"""Colour classes: thresholds, classification, the profile file, automatic calibration."""
+"""Colour classes: thresholds, classification, the profile file (automatic calibration:
+test_color_autocal.py)."""
 
 from __future__ import annotations
 
@@ -6,9 +7,7 @@ import cv2
 import numpy as np
 import pytest
 
-from tests.vision.synth import SHADES, Palette, Scene, SynthRobot, lab_camera, render
-from vision.calibration import CameraCalibration
-from vision.color_autocal import auto_calibrate
+from tests.vision.synth import Scene, SynthRobot, lab_camera, render
 from vision.colors import (
     COLOR_NAMES,
     DEFAULT_PROFILE,
@@ -25,7 +24,7 @@ ROBOTS = (SynthRobot("blue", 3, -1.2, 0.5, 0.3), SynthRobot("yellow", 12, 0.8, -
 BALL = (0.2, 0.9)
 
 
-def _dot_pixels(robots, height=0.14):
+def dot_pixels(robots, height=0.14):
     """(colour, pixel) of every dot centre."""
     out = []
     for r in robots:
@@ -35,9 +34,9 @@ def _dot_pixels(robots, height=0.14):
     return out
 
 
-def _truth_check(masks, robots, ball):
+def truth_check(masks, robots, ball):
     """Each dot centre in its own class and no other; the ball centre orange."""
-    for color, px in _dot_pixels(robots):
+    for color, px in dot_pixels(robots):
         x, y = round(px[0]), round(px[1])
         for c in COLOR_NAMES:
             assert (masks.of(c)[y, x] > 0) == (c == color), (color, c, px)
@@ -110,54 +109,6 @@ def test_profile_file_round_trip_and_errors(tmp_path):
 def test_default_profile_on_saturated_prints():
     frame = render(CAMERA, Scene(ROBOTS, (BALL,)), seed=1)
     masks = classify(frame, DEFAULT_PROFILE)
-    _truth_check(masks, ROBOTS, BALL)
+    truth_check(masks, ROBOTS, BALL)
     carpet = CAMERA.project(np.array([[0.5, -1.0, 0.0]]))[0]
     assert masks.bits[round(carpet[1]), round(carpet[0])] == 0
-
-
-@pytest.mark.parametrize("palette", [Palette(), SHADES])
-def test_auto_calibration_finds_every_class_and_not_the_carpet(palette):
-    frame = render(CAMERA, Scene(ROBOTS, (BALL,)), palette, seed=2)
-    profile = auto_calibrate(frame)
-    masks = classify(frame, profile)
-    _truth_check(masks, ROBOTS, BALL)
-    # Beyond the dots nothing is classified: carpet, lines, floor and robot tops are not.
-    marked = cv2.countNonZero(masks.bits)
-    dots_px = sum(np.pi * (0.025 if c in ("blue", "yellow") else 0.02) ** 2
-                  for c, _ in _dot_pixels(ROBOTS)) / CAMERA.meters_per_pixel(0, 0, 0.14) ** 2
-    assert marked < 1.6 * dots_px + 40
-
-
-def test_auto_calibration_rejects_a_bright_green_carpet_and_lines():
-    """A carpet close to the marker green (brighter, same hue) stays out of the green class."""
-    palette = Palette(carpet=(60, 170, 50), line=(250, 250, 250))
-    frame = render(CAMERA, Scene(ROBOTS, (BALL,)), palette, seed=3)
-    profile = auto_calibrate(frame)
-    masks = classify(frame, profile)
-    _truth_check(masks, ROBOTS, BALL)
-    assert cv2.countNonZero(masks.green) < 400  # 16 corner dots of ≈ 25 px
-
-
-def test_auto_calibration_of_an_empty_field_classifies_nothing():
-    frame = render(CAMERA, Scene(), seed=4)
-    profile = auto_calibrate(frame)
-    assert cv2.countNonZero(classify(frame, profile).bits) < 50
-
-
-@pytest.mark.parametrize("seed", [6, 7, 8, 9])
-def test_auto_calibration_keeps_carpet_specks_out_of_green(seed):
-    """A camera whose white balance pushes the carpet's hue against the marker green:
-    noise must not clump into dot-sized green specks (they would become false corners)."""
-    from sim2d import Field
-    from sim2d.camera import FrameRenderer, RobotView
-    from vision.blobs import SizeFilter, find_blobs
-
-    calib = CameraCalibration.looking_down(780, 580, 560.0, (0.0, 0.0, 4.0),
-                                           dist_coeffs=(-0.22, 0.06, 0.0005, -0.0003, 0.0))
-    frame = FrameRenderer(calib, Field.lab(), seed=seed).render(
-        [RobotView("yellow", 6, 0.8, -0.4, 1.0)])
-    masks = classify(frame, auto_calibrate(frame))
-    assert cv2.countNonZero(masks.green) < 500  # ID 6 has three green dots: ≈ 75 px
-    greens = [b for b in find_blobs(frame, masks, SizeFilter(5.0, 120.0)).to_blobs()
-              if b.color == "green"]
-    assert len(greens) == 3

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from robot_ctrl import wrap
+from tests.vision.accuracy import Accuracy
 from tests.vision.synth import Scene, SynthRobot, lab_camera, render
 from vision.blobs import BlobSet
 from vision.colors import COLOR_NAMES
@@ -58,16 +59,23 @@ def test_every_id_and_heading_from_exact_dots():
 def test_noisy_dots_fit_all_five():
     """1 mm of centroid noise per dot: the fit of five dots beats the centre dot alone."""
     rng = np.random.default_rng(0)
-    pos, head, centre_only = [], [], []
+    dx, dy, head, centre_only = [], [], [], []
     for k in range(300):
         theta = rng.uniform(-math.pi, math.pi)
         blobs = blob_set(robot_dots("blue", k % 16, 0.0, 0.0, theta), rng, 0.001)
         (r,) = detect_robots(blobs, CAMERA)
-        pos.append(math.hypot(r.x_m, r.y_m))
+        dx.append(r.x_m)
+        dy.append(r.y_m)
         head.append(wrap(r.theta_rad - theta))
         centre_only.append(math.hypot(blobs.x_m[0], blobs.y_m[0]))
-    assert np.sqrt(np.mean(np.square(pos))) < 0.8 * np.sqrt(np.mean(np.square(centre_only)))
-    assert math.degrees(np.sqrt(np.mean(np.square(head)))) < 1.0
+    acc = Accuracy(dx, dy, head)
+    assert acc.rms_mm < 0.8 * 1000.0 * np.sqrt(np.mean(np.square(centre_only)))
+    assert acc.rms_deg < 1.0
+    # Regression and bias (the fit of exact dots is exact, so all of it is the noise's):
+    # measured 0.66 mm, 0.47° (rng seeds 0–9: 0.62–0.66 mm, 0.41–0.47°); |mean| ≤ 0.06 mm
+    # in x, 0.03 mm in y, 0.044° in heading (the standard error of a mean of 300 is
+    # ≈ 0.03 mm, 0.025°).
+    acc.check(rms_mm=0.75, rms_deg=0.55, bias_mm=0.15, bias_deg=0.1)
 
 
 @pytest.mark.parametrize("hidden", [(0,), (1,), (2,), (3,), (2, 3), (0, 1)])
@@ -174,6 +182,7 @@ def test_all_sixteen_ids_round_trip_in_rendered_frames(team):
     """16 robots of one team, many headings, over the distorted lab image."""
     rng = np.random.default_rng(11 if team == "blue" else 12)
     pipe = VisionPipeline(CAMERA)
+    dx, dy, head = [], [], []
     for frame_no in range(3):
         robots = tuple(SynthRobot(team, k, -1.95 + 1.3 * (k % 4), -1.05 + 0.7 * (k // 4),
                                   float(rng.uniform(-math.pi, math.pi))) for k in range(16))
@@ -184,3 +193,10 @@ def test_all_sixteen_ids_round_trip_in_rendered_frames(team):
             (d,) = [d for d in det.robots if d.robot_id == r.robot_id]
             assert math.hypot(d.x_m - r.x_m, d.y_m - r.y_m) < 0.003
             assert abs(wrap(d.theta_rad - r.theta_rad)) < math.radians(1.0)
+            dx.append(d.x_m - r.x_m)
+            dy.append(d.y_m - r.y_m)
+            head.append(wrap(d.theta_rad - r.theta_rad))
+    # Regression and bias (48 robots): measured 0.11 mm, 0.06° for both teams (other
+    # headings and noise, 10 seeds: 0.09–0.12 mm, 0.05–0.07°); |mean| ≤ 0.02 mm in x,
+    # 0.06 mm in y, 0.025° in heading.
+    Accuracy(dx, dy, head).check(rms_mm=0.2, rms_deg=0.12, bias_mm=0.12, bias_deg=0.05)

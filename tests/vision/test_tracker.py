@@ -5,12 +5,12 @@ from __future__ import annotations
 import itertools
 import math
 
-import cv2
 import numpy as np
 import pytest
 from filterpy.common import Q_discrete_white_noise
 
 from robot_ctrl.angles import wrap
+from tests.vision.accuracy import Accuracy
 from vision.pattern import ID_TABLE
 from vision.tracker import (
     RobotTracker,
@@ -104,7 +104,7 @@ def test_bridges_a_gap_of_several_frames_with_small_error_growth():
     rng = np.random.default_rng(1)
     robot = Mover(rng)
     tracker = RobotTracker()
-    steady_errors, gap_errors = [], []
+    steady_errors, gap_errors, steady = [], [], ([], [], [])
     for k in range(100):
         t = k * PERIOD_S
         seen = not 60 <= k < 70
@@ -114,6 +114,9 @@ def test_bridges_a_gap_of_several_frames_with_small_error_growth():
         err = math.hypot(r.x_m - x, r.y_m - y)
         if 40 <= k < 60:
             steady_errors.append(err)
+            for errors, e in zip(steady, (r.x_m - x, r.y_m - y, wrap(r.theta_rad - th)),
+                                 strict=True):
+                errors.append(e)
             assert r.frames_missed == 0 and r.confidence == pytest.approx(1.0)
         elif 60 <= k < 70:
             gap_errors.append(err)
@@ -122,6 +125,10 @@ def test_bridges_a_gap_of_several_frames_with_small_error_growth():
         elif k >= 70:
             assert r.frames_missed == 0
     assert max(steady_errors) < 0.002
+    # Steady state (20 frames of 1 mm / 0.5° noise), regression and bias: measured 1.03 mm,
+    # 0.33° (rng seeds 1–10: 0.77–1.25 mm, 0.23–0.49°); |mean| ≤ 0.51 mm in x, 0.59 mm in
+    # y, 0.31° in heading (20 correlated frames average little).
+    Accuracy(*steady).check(rms_mm=1.5, rms_deg=0.6, bias_mm=1.0, bias_deg=0.45)
     # Ten frames (167 ms, 186 mm of travel at 1.1 m/s): the coasted position drifts
     # by about a centimetre, growing with the gap.
     assert max(gap_errors) < 0.015
@@ -174,6 +181,7 @@ def test_recovers_a_robot_with_one_hidden_dot_by_consistency_with_its_track():
     robot = Mover(rng, vx=0.8, vy=-0.3, omega=0.5)
     other = Mover(rng, x0=0.3, y0=0.0, vx=0.8, vy=-0.3, omega=0.5)   # team mate 30 cm away
     tracker = RobotTracker()
+    errors = ([], [], [])
     for k in range(120):
         t = k * PERIOD_S
         if k < 30:
@@ -190,10 +198,15 @@ def test_recovers_a_robot_with_one_hidden_dot_by_consistency_with_its_track():
         if k >= 30:
             assert r3.frames_missed == 0 and r9.frames_missed == 0
             assert r3.confidence == pytest.approx(TrackerConfig().recovered_confidence_scale)
-            x, y, _ = robot.truth(t)
-            assert math.hypot(r3.x_m - x, r3.y_m - y) < 0.003
-            x, y, _ = other.truth(t)
-            assert math.hypot(r9.x_m - x, r9.y_m - y) < 0.003
+            for r, mover in ((r3, robot), (r9, other)):
+                x, y, th = mover.truth(t)
+                assert math.hypot(r.x_m - x, r.y_m - y) < 0.003
+                for e, v in zip(errors, (r.x_m - x, r.y_m - y, wrap(r.theta_rad - th)),
+                                strict=True):
+                    e.append(v)
+    # Regression and bias (90 frames × 2 robots): measured 1.02 mm, 0.34° (rng seeds 3–12:
+    # 0.97–1.15 mm, 0.29–0.37°); |mean| ≤ 0.16 mm in x, 0.15 mm in y, 0.05° in heading.
+    Accuracy(*errors).check(rms_mm=1.4, rms_deg=0.5, bias_mm=0.4, bias_deg=0.15)
 
 
 def test_undecoded_detection_inconsistent_or_of_another_team_is_not_used():
@@ -215,18 +228,23 @@ def test_heading_wraps_across_pi_without_jumps():
     robot = Mover(rng, vx=0.0, vy=0.0, th0=2.5, omega=3.0)   # crosses ±π several times
     tracker = RobotTracker()
     previous = None
-    rates = []
+    rates, head = [], []
     for k in range(150):
         t = k * PERIOD_S
         r = only(tracker.update(frame(k, [detection("blue", 3, *robot.measure(t))])))
         assert -math.pi <= r.theta_rad < math.pi
         if k >= 20:
-            assert abs(math.degrees(wrap(r.theta_rad - robot.truth(t)[2]))) < 1.0
+            head.append(wrap(r.theta_rad - robot.truth(t)[2]))
+            assert abs(math.degrees(head[-1])) < 1.0
             assert abs(wrap(r.theta_rad - previous) - 3.0 * PERIOD_S) < math.radians(1.0)
             rates.append(r.omega_rad_s)
         previous = r.theta_rad
     assert np.mean(rates) == pytest.approx(3.0, abs=0.05)
     assert max(abs(w - 3.0) for w in rates) < 0.5
+    # Regression and bias of the heading (130 frames of 0.5° noise): measured 0.35°, mean
+    # +0.024° (rng seeds 4–13: 0.28–0.38°, |mean| ≤ 0.075°).
+    assert math.degrees(math.sqrt(np.mean(np.square(head)))) < 0.5
+    assert abs(math.degrees(np.mean(head))) < 0.2
 
 
 def test_association_by_identity():
@@ -292,35 +310,3 @@ def test_reset_and_empty_frames():
     tracker.update(frame(1, [detection("blue", 0, 0.0, 0.0, 0.0)]))
     tracker.reset()
     assert tracker.update(frame(0, [])) == ()
-
-
-def test_pipeline_and_tracker_keep_a_robot_whose_dot_is_covered():
-    """Rendered frames → VisionPipeline → tracker; a hand covers one corner dot mid-run."""
-    pipeline_module = pytest.importorskip("vision.pipeline", reason="VisionPipeline not written")
-    camera = pytest.importorskip("sim2d.camera", reason="the simulated camera is not there")
-    from sim2d import Field
-    from vision.calibration import CameraCalibration
-    from vision.pattern import CORNER_DOT_RADIUS_M, pattern_dots
-
-    calib = CameraCalibration.looking_down(780, 580, 560.0, (0.0, 0.0, 4.0),
-                                           dist_coeffs=(-0.22, 0.06, 0.0005, -0.0003, 0.0))
-    renderer = camera.FrameRenderer(calib, Field.lab(), seed=6)
-    pipeline = pipeline_module.VisionPipeline(calib)
-    tracker = RobotTracker()
-    top_bgr = camera.MarkerColors().robot_top
-    for k in range(16):
-        t = k * PERIOD_S
-        x, y, th = 0.8 + 0.5 * t, -0.4, 1.0 + 1.5 * t
-        image = renderer.render([camera.RobotView("yellow", 6, x, y, th)])
-        if k >= 8:  # cover the back-left dot
-            dot = pattern_dots("yellow", 6, x, y, th)[3]
-            (u, v), = calib.project(np.array([[dot.x_m, dot.y_m, 0.14]]))
-            r_px = CORNER_DOT_RADIUS_M / calib.meters_per_pixel(dot.x_m, dot.y_m, 0.14) + 1.5
-            cv2.circle(image, (round(u), round(v)), round(r_px), top_bgr, -1)
-        detections = pipeline.process(image, frame_index=k, t_s=t)
-        if k >= 8:
-            assert [d.robot_id for d in detections.robots] == [None]
-        r = only(tracker.update(detections), "yellow", 6)
-        assert r.frames_missed == 0
-        assert math.hypot(r.x_m - x, r.y_m - y) < 0.005
-        assert abs(math.degrees(wrap(r.theta_rad - th))) < 1.5
