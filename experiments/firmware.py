@@ -14,7 +14,7 @@ from pathlib import Path
 
 from robot_ctrl import ControllerConfig, load_config
 from robot_ctrl.c import SOURCE_DIR, SOURCES
-from robot_ctrl.c.config import firmware_constants, render_config_header, write_config_header
+from robot_ctrl.c.config import firmware_constants, render_config_header
 
 DEFAULT_DT_S = 1.0 / 140.0
 """The robot's control period, s (140 Hz, DESIGN.md §3)."""
@@ -37,13 +37,10 @@ def firmware_config(toml_path: str | Path | None, out_path: str | Path,
         ValueError: the TOML is invalid (the message names the key), or ``dt_s`` is not
             in (0, 1) s.
     """
-    if not (0.0 < dt_s < 1.0):
-        raise ValueError(f"dt_s: must be in (0, 1) s, got {dt_s!r}")
-    if toml_path is None:
-        config, source = ControllerConfig(), "the default configuration"
-    else:
-        config, source = load_config(toml_path), Path(toml_path).name
-    return write_config_header(config, out_path, dt_s, source)
+    from experiments.outputs import write_text
+
+    text, _ = firmware_header(toml_path, dt_s)
+    return write_text(out_path, text, inputs=(toml_path,))
 
 
 def firmware_header(toml_path: str | Path | None,
