@@ -179,6 +179,11 @@ def test_an_interrupt_stops_the_pool_workers():
     finally:
         timer.cancel()
     assert time.monotonic() - started < 10.0
+    # Terminated workers are reaped by active_children(); give the OS a moment to
+    # deliver their exit (they are gone long before their 30 s of work).
+    deadline = time.monotonic() + 5.0
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert multiprocessing.active_children() == []
 
 
@@ -222,6 +227,12 @@ class _FakeTracking:
             yield _FakeFrame(k)
         if self.interrupt:
             raise KeyboardInterrupt
+
+    def media_summary(self) -> str:
+        return f"{self.frames} frames tracked, 0 skipped, {self.fps:g} fps"
+
+    def check_media(self) -> None:
+        """A clean fake video: nothing to refuse."""
 
 
 @pytest.fixture
