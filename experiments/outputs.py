@@ -35,6 +35,7 @@ import os
 import secrets
 import shutil
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -163,6 +164,7 @@ def deferred_interrupts() -> Iterator[None]:
 
     def hold(signum: int, frame: object) -> None:
         caught.append(signum)
+        _PENDING.append(signum)
 
     previous = {}
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -177,16 +179,56 @@ def deferred_interrupts() -> Iterator[None]:
         raise KeyboardInterrupt
 
 
-def terminate_on_sigterm() -> Callable[[], None]:
-    """Make SIGTERM take the path of Ctrl-C (a KeyboardInterrupt); returns the undo."""
+_REDELIVER_S = 0.05
+"""Delay before an interrupt that native code swallowed is delivered again."""
+
+_PENDING: list[int] = []
+"""Signals raised as KeyboardInterrupt since :func:`install_interrupts` (cleared by it)."""
+
+
+def interrupt_pending() -> bool:
+    """Whether a SIGINT/SIGTERM arrived since :func:`install_interrupts`."""
+    return bool(_PENDING)
+
+
+def install_interrupts() -> Callable[[], None]:
+    """Make SIGINT and SIGTERM raise KeyboardInterrupt, reliably; returns the undo.
+
+    A KeyboardInterrupt raised while native code is calling back into Python (numba's
+    compiler notifying its object cache, ctypes or cffi callbacks) is printed as
+    "Exception ignored" and dropped, and the command would run on. So the handler records
+    every signal (:func:`interrupt_pending`, which :meth:`OutputSet.commit` checks before
+    renaming anything), an unraisable KeyboardInterrupt is not printed, and the signal is
+    delivered again after 50 ms until it lands in plain Python code.
+    """
     if threading.current_thread() is not threading.main_thread():
         return lambda: None
+    _PENDING.clear()
 
     def interrupt(signum: int, frame: object) -> None:
+        _PENDING.append(signum)
         raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    return lambda: signal.signal(signal.SIGTERM, previous)
+    previous_hook = sys.unraisablehook
+
+    def unraisable(info: object) -> None:
+        if getattr(info, "exc_type", None) is KeyboardInterrupt:
+            signum = _PENDING[-1] if _PENDING else signal.SIGINT
+            timer = threading.Timer(_REDELIVER_S, os.kill, (os.getpid(), signum))
+            timer.daemon = True
+            timer.start()
+            return
+        previous_hook(info)
+
+    previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+    sys.unraisablehook = unraisable
+
+    def undo() -> None:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        sys.unraisablehook = previous_hook
+
+    return undo
 
 
 # ---------------------------------------------------------------- output sets
@@ -325,6 +367,8 @@ class OutputSet:
             return []
         with deferred_interrupts():
             try:
+                if interrupt_pending():  # an interrupt that native code swallowed
+                    raise KeyboardInterrupt
                 plan = self._plan()
                 for tmp, _, _ in plan:
                     _fsync_file(tmp)
@@ -467,10 +511,11 @@ __all__ = [
     "committed",
     "deferred_interrupts",
     "ignore_sigint",
+    "install_interrupts",
+    "interrupt_pending",
     "pool_map",
     "reset_committed",
     "stop_pool",
     "temporary_name",
-    "terminate_on_sigterm",
     "write_text",
 ]

@@ -93,9 +93,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``smallsize`` console script.
 
     SIGTERM takes the path of Ctrl-C: the command's outputs are discarded (files it had
-    already committed are kept), one line goes to stderr, and the status is 130.
+    already committed are kept), one line goes to stderr, and the status is 130 — also
+    when native code swallowed the interrupt (see
+    :func:`experiments.outputs.install_interrupts`).
     """
-    undo = outputs.terminate_on_sigterm()
+    undo = outputs.install_interrupts()
     name: str | None = None
     try:
         parser = build_parser()
@@ -107,7 +109,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
         name = _command_name(parser, func)
         outputs.reset_committed()
-        return int(func(args))
+        status = int(func(args))
+        if outputs.interrupt_pending():  # swallowed by native code, then finished anyway
+            return _interrupted(name)
+        return status
     except KeyboardInterrupt:
         return _interrupted(name)
     finally:

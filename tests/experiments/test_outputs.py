@@ -351,6 +351,59 @@ def test_sigterm_takes_the_path_of_ctrl_c(tmp_path, capsys, monkeypatch):
     assert signal.getsignal(signal.SIGTERM) is previous   # main() restores the handler
 
 
+def test_an_interrupt_swallowed_by_a_native_callback_still_stops_the_command(
+        tmp_path, capsys, monkeypatch):
+    """A SIGINT handled inside a ctypes callback (as during numba's compilation) is dropped
+    by ctypes; the command must still stop with 130 and one line, the old files intact."""
+    import ctypes
+
+    from sim2d import World
+
+    libc = ctypes.CDLL(None)
+    compare = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)
+    swallowed = []
+
+    def in_native_code(a, b):
+        os.kill(os.getpid(), signal.SIGINT)   # handled here, inside the callback
+        swallowed.append(True)                # not reached: the handler raised
+        return 0
+
+    callback = compare(in_native_code)
+
+    def run_for(self, seconds):
+        values = (ctypes.c_int * 2)(2, 1)
+        libc.qsort(values, 2, ctypes.sizeof(ctypes.c_int), callback)
+        time.sleep(5.0)               # the redelivered interrupt ends this
+        raise AssertionError("the swallowed SIGINT was not delivered again")
+
+    monkeypatch.setattr(World, "run_for", run_for)
+    folder = tmp_path / "render"
+    before = _old_render(folder)
+    code, _, err = cli(capsys, ["sim", "render", "demo", "--out", folder])
+    assert code == 130 and swallowed == []
+    assert one_line(err) == "smallsize sim render: interrupted; nothing written"
+    assert snapshot(folder) == before and temporaries(tmp_path) == []
+
+
+def test_a_swallowed_interrupt_blocks_the_commit(tmp_path):
+    """A command that runs to its end after native code swallowed the interrupt writes
+    nothing: the commit sees the pending interrupt."""
+    from experiments import outputs
+
+    undo = outputs.install_interrupts()
+    try:
+        outputs._PENDING.append(signal.SIGINT)
+        target = tmp_path / "out.txt"
+        target.write_text("old")
+        with pytest.raises(KeyboardInterrupt):
+            with OutputSet(force=True) as out:
+                out.file(target, "--out").write_text("new")
+        assert target.read_text() == "old" and temporaries(tmp_path) == []
+    finally:
+        undo()
+        outputs._PENDING.clear()
+
+
 def test_interrupted_reproduce_keeps_the_old_folder(tmp_path, capsys, monkeypatch):
     import experiments.reproduce
 
