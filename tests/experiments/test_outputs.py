@@ -395,9 +395,8 @@ def test_a_swallowed_interrupt_blocks_the_commit(tmp_path):
         outputs._PENDING.append(signal.SIGINT)
         target = tmp_path / "out.txt"
         target.write_text("old")
-        with pytest.raises(KeyboardInterrupt):
-            with OutputSet(force=True) as out:
-                out.file(target, "--out").write_text("new")
+        with pytest.raises(KeyboardInterrupt), OutputSet(force=True) as out:
+            out.file(target, "--out").write_text("new")
         assert target.read_text() == "old" and temporaries(tmp_path) == []
     finally:
         undo()
