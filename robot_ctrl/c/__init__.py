@@ -28,6 +28,7 @@ SOURCES: tuple[str, ...] = (
     "rc_kalman.c",
     "rc_pid.c",
     "rc_controller.c",
+    "rc_batch.c",
 )
 """The C translation units, in dependency order (every one includes only ``rc.h``)."""
 

@@ -226,6 +226,13 @@ int rc_reset(rc_state *s, const rc_params *p, rc_real heading_rad);
 void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_command *cmd,
              rc_output *out);
 
+/* Batched step for a simulator (rc_batch.c): robot i runs
+ *   rc_step(&states[i], &params[i], &samples[i], has_command[i] ? &commands[i] : NULL, &outputs[i]).
+ * One call per control period for all robots of a world; params may differ per robot. */
+void rc_step_batch(int32_t count, rc_state *states, const rc_params *params,
+                   const rc_sample *samples, const rc_command *commands,
+                   const uint8_t *has_command, rc_output *outputs);
+
 /* angles (robot_ctrl/angles.py) */
 rc_real rc_wrap(const rc_params *p, rc_real angle_rad);
 rc_real rc_unwrap_step(const rc_params *p, rc_real previous_unwrapped_rad, rc_real wrapped_rad);
