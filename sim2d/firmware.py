@@ -220,6 +220,21 @@ def set_sample(c_sample: Any, sample: SensorSample, wheel_count: int) -> None:
     c_sample.compass_rad = 0.0 if c is None else c
 
 
+def set_sample_row(samples: Any, row: int, sample: SensorSample, wheel_count: int) -> None:
+    """:func:`set_sample` into row ``row`` of a :attr:`FirmwareBatch.samples` view."""
+    ws = sample.wheel_speeds_mps
+    if ws is None or len(ws) != wheel_count:
+        samples["has_wheels"][row] = 0
+    else:
+        samples["has_wheels"][row] = 1
+        samples["wheel_mps"][row, :wheel_count] = [math.nan if v is None else v for v in ws]
+    g, c = sample.gyro_rad_s, sample.compass_rad
+    samples["has_gyro"][row] = g is not None
+    samples["gyro_rad_s"][row] = 0.0 if g is None else g
+    samples["has_compass"][row] = c is not None
+    samples["compass_rad"][row] = 0.0 if c is None else c
+
+
 def set_command(c_command: Any, command: MotionCommand) -> None:
     """Copy a :class:`MotionCommand` into an ``rc_command``."""
     c_command.vx_mps = command.vx_mps
@@ -265,13 +280,42 @@ class FirmwareController:
             raise ValueError(f"params: {self._n} wheels, the build has at most "
                              f"{self._lib.max_wheels}")
         self._params = fill_params(self._lib, self._constants)
-        self._state = ffi.new("rc_state *")
+        self._own_state = ffi.new("rc_state *")
+        self._slot: tuple[FirmwareBatch, int] | None = None
         self._sample = ffi.new("rc_sample *")
         self._command = ffi.new("rc_command *")
         self._out = ffi.new("rc_output *")
-        if lib.rc_init(self._state, self._params, MODES[mode]) != lib.RC_OK:
+        if lib.rc_init(self._own_state, self._params, MODES[mode]) != lib.RC_OK:
             raise ValueError("rc_init refused the configuration")
         self.last_output = WheelCommand((0.0,) * self._n, (0.0,) * self._n)
+
+    @property
+    def _state(self) -> Any:
+        """The ``rc_state *`` this controller runs on: its own, or its slot in a batch."""
+        if self._slot is None:
+            return self._own_state
+        batch, index = self._slot
+        return batch.state_pointer(index)
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = {k: v for k, v in self.__dict__.items()
+                 if k not in ("_lib", "_params", "_own_state", "_sample", "_command", "_out")}
+        state["_state_bytes"] = bytes(self._lib.ffi.buffer(self._own_state))
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        raw = state.pop("_state_bytes")
+        self.__dict__.update(state)
+        self._lib = build(self.precision)
+        ffi = self._lib.ffi
+        self._params = fill_params(self._lib, self._constants)
+        self._own_state = ffi.new("rc_state *")
+        if len(raw) != ffi.sizeof("rc_state"):
+            raise ValueError("firmware state: the snapshot's rc_state has another size")
+        ffi.memmove(self._own_state, raw, len(raw))
+        self._sample = ffi.new("rc_sample *")
+        self._command = ffi.new("rc_command *")
+        self._out = ffi.new("rc_output *")
 
     @property
     def state(self) -> Any:
@@ -314,8 +358,15 @@ class FirmwareController:
 
     @property
     def heading_unwrapped_rad(self) -> float:
-        """The unwrapped heading the controller tracks targets on, rad."""
-        return float(self._state.heading_unwrapped_rad)
+        """The unwrapped heading the controller tracks targets on, rad.
+
+        ``θu = 2π·n + r`` in Python double: the float32 build keeps the whole turns n
+        (``heading_turns``) apart from the remainder r in [-π, π); the double build
+        keeps θu itself (n = 0, returned unchanged).
+        """
+        turns = int(self._state.heading_turns)
+        remainder = float(self._state.heading_unwrapped_rad)
+        return remainder if turns == 0 else 2.0 * math.pi * turns + remainder
 
     @property
     def heading_error_rad(self) -> float:
@@ -328,6 +379,19 @@ class FirmwareController:
         return float(self._state.motor_current_a)
 
     @property
+    def command(self) -> MotionCommand:
+        """The command being followed (the last accepted one)."""
+        c = self._state.command
+        return MotionCommand(float(c.vx_mps), float(c.vy_mps), float(c.heading_rad),
+                             heading_unwrapped=bool(c.heading_unwrapped))
+
+    @property
+    def estimator(self) -> FirmwareController:
+        """The estimator's view (``diagnostics``, ``heading_rad``): the controller itself,
+        whose state holds both."""
+        return self
+
+    @property
     def rejected_commands(self) -> int:
         """Non-finite commands ignored since construction."""
         return int(self._state.counters.rejected_commands)
@@ -338,3 +402,181 @@ class FirmwareController:
         c = self._state.counters
         return EstimatorDiagnostics(c.rejected_gyro, c.rejected_encoder, c.rejected_compass,
                                     c.gated_encoder, c.gated_compass)
+
+
+def command_timeout_periods(timeout_s: float, period_s: float) -> int:
+    """The watchdog timeout in control periods: the largest n with n·period ≤ timeout
+    (the loop stops a robot once more than n periods have passed without a command,
+    as :class:`robot_ctrl.runtime.ControlLoop` does once more than ``timeout_s`` have)."""
+    if not (timeout_s > 0 and period_s > 0):
+        raise ValueError("timeout_s and period_s: must be > 0")
+    n = 0
+    while (n + 1) * period_s <= timeout_s:
+        n += 1
+    return max(n, 1)
+
+
+class FirmwareBatch:
+    """Firmware controllers of many robots in contiguous C arrays, stepped in one call.
+
+    Each robot is an ``rc_loop`` (its ``rc_state`` and radio watchdog) with its own
+    ``rc_params``; :meth:`step` runs ``rc_loop_step_batch`` over all of them. The
+    readings, commands and outputs are numpy views of the C arrays (:attr:`samples`,
+    :attr:`commands`, :attr:`has_command`, :attr:`outputs`, :attr:`loops`), so a
+    simulator fills and reads them without a Python call per robot.
+    :meth:`add` returns a :class:`FirmwareController` bound to the robot's slot (its
+    ``reset``, ``heading_rad``, ``diagnostics`` act on the batch's state).
+
+    Args:
+        precision: "double" or "float32" (every robot of a batch shares the build).
+        command_timeout_s: the radio watchdog, s (robot_ctrl.runtime's default 0.25 s).
+    """
+
+    def __init__(self, precision: str = "double", command_timeout_s: float = 0.25) -> None:
+        _check_precision(precision)
+        self.precision = precision
+        self.command_timeout_s = float(command_timeout_s)
+        self._controllers: list[FirmwareController] = []
+        self._attach(build(precision), b"", b"")
+
+    # --------------------------------------------------------------- storage
+
+    def _attach(self, lib: FirmwareLibrary, loop_bytes: bytes, params_bytes: bytes) -> None:
+        """(Re)allocate the arrays for the present robots, loops and parameters from the
+        bytes of their C arrays."""
+        import numpy as np
+
+        self._lib = lib
+        ffi = lib.ffi
+        n = len(self._controllers)
+        size = max(n, 1)
+        self._loops = ffi.new("rc_loop[]", size)
+        self._params = ffi.new("rc_params[]", size)
+        self._samples = ffi.new("rc_sample[]", size)
+        self._commands = ffi.new("rc_command[]", size)
+        self._has = ffi.new("uint8_t[]", size)
+        self._outputs = ffi.new("rc_output[]", size)
+        if loop_bytes:
+            ffi.memmove(self._loops, loop_bytes, len(loop_bytes))
+        if params_bytes:
+            ffi.memmove(self._params, params_bytes, len(params_bytes))
+        real = np.float64 if self.precision == "double" else np.float32
+        w = lib.max_wheels
+
+        def view(array: Any, ctype: str, fields: dict[str, tuple[tuple[str, ...], Any]]) -> Any:
+            dtype = np.dtype({
+                "names": list(fields),
+                "formats": [f[1] for f in fields.values()],
+                "offsets": [ffi.offsetof(ctype, *f[0]) for f in fields.values()],
+                "itemsize": ffi.sizeof(ctype)})
+            return np.frombuffer(ffi.buffer(array), dtype=dtype)[:n]
+
+        self.samples = view(self._samples, "rc_sample", {
+            "wheel_mps": (("wheel_mps",), (real, (w,))),
+            "gyro_rad_s": (("gyro_rad_s",), real),
+            "compass_rad": (("compass_rad",), real),
+            "has_wheels": (("has_wheels",), np.uint8),
+            "has_gyro": (("has_gyro",), np.uint8),
+            "has_compass": (("has_compass",), np.uint8)})
+        self.commands = view(self._commands, "rc_command", {
+            "vx_mps": (("vx_mps",), real),
+            "vy_mps": (("vy_mps",), real),
+            "heading_rad": (("heading_rad",), real),
+            "heading_unwrapped": (("heading_unwrapped",), np.uint8)})
+        self.outputs = view(self._outputs, "rc_output", {
+            "speeds_mps": (("speeds_mps",), (real, (w,))),
+            "voltages_v": (("voltages_v",), (real, (w,))),
+            "heading_rad": (("heading_rad",), real)})
+        self.loops = view(self._loops, "rc_loop", {
+            "heading_rad": (("ctl", "heading_rad"), real),
+            "vx_mps": (("ctl", "command", "vx_mps"), real),
+            "vy_mps": (("ctl", "command", "vy_mps"), real),
+            "command_heading_rad": (("ctl", "command", "heading_rad"), real),
+            "watchdog_stops": (("watchdog_stops",), np.uint32),
+            "steps": (("steps",), np.uint32)})
+        self.has_command = np.frombuffer(ffi.buffer(self._has), dtype=np.uint8)[:n]
+
+    def __len__(self) -> int:
+        return len(self._controllers)
+
+    def __contains__(self, controller: object) -> bool:
+        return any(c is controller for c in self._controllers)
+
+    def set_command(self, index: int, command: MotionCommand) -> None:
+        """Write robot ``index``'s command row (flag it in :attr:`has_command` to send)."""
+        row = self.commands[index]
+        row["vx_mps"] = command.vx_mps
+        row["vy_mps"] = command.vy_mps
+        row["heading_rad"] = command.heading_rad
+        row["heading_unwrapped"] = 1 if command.heading_unwrapped else 0
+
+    def state_pointer(self, index: int) -> Any:
+        """The ``rc_state *`` of robot ``index``."""
+        return self._lib.ffi.addressof(self._loops[index], "ctl")
+
+    def controller(self, index: int) -> FirmwareController:
+        """The controller bound to robot ``index``."""
+        return self._controllers[index]
+
+    def add(self, mode: str, params: RobotParams, config: EstimatorConfig,
+            dt_s: float = 1.0 / 140.0, gains: ControllerGains | None = None,
+            heading_rad: float = 0.0) -> FirmwareController:
+        """Add a robot at rest at ``heading_rad``; returns its bound controller."""
+        ctrl = FirmwareController(mode, params, config, dt_s, gains, self.precision,
+                                  library=self._lib)
+        ffi, lib = self._lib.ffi, self._lib.lib
+        n = len(self._controllers)
+        old = bytes(ffi.buffer(self._loops, ffi.sizeof("rc_loop") * n))
+        old_params = bytes(ffi.buffer(self._params, ffi.sizeof("rc_params") * n))
+        loop = ffi.new("rc_loop *")
+        timeout = command_timeout_periods(self.command_timeout_s, dt_s)
+        if lib.rc_loop_init(loop, ctrl.c_params, MODES[mode], timeout) != lib.RC_OK:
+            raise ValueError("rc_loop_init refused the configuration")
+        self._controllers.append(ctrl)
+        self._attach(self._lib, old + bytes(ffi.buffer(loop)),
+                     old_params + bytes(ffi.buffer(ctrl.c_params)))
+        ctrl._slot = (self, len(self._controllers) - 1)
+        ctrl.reset(heading_rad)
+        return ctrl
+
+    # ------------------------------------------------------------------ step
+
+    def step(self) -> None:
+        """One control period of every robot, from :attr:`samples` and the commands
+        flagged in :attr:`has_command` (cleared afterwards) into :attr:`outputs`."""
+        n = len(self._controllers)
+        self._lib.lib.rc_loop_step_batch(n, self._loops, self._params, self._samples,
+                                         self._commands, self._has, self._outputs)
+
+    # -------------------------------------------------------------- pickling
+
+    def __getstate__(self) -> dict[str, Any]:
+        ffi = self._lib.ffi
+        n = len(self._controllers)
+        return {"precision": self.precision, "command_timeout_s": self.command_timeout_s,
+                "controllers": self._controllers,
+                "loops": bytes(ffi.buffer(self._loops, ffi.sizeof("rc_loop") * n)),
+                "params": bytes(ffi.buffer(self._params, ffi.sizeof("rc_params") * n)),
+                "samples": bytes(ffi.buffer(self._samples, ffi.sizeof("rc_sample") * n)),
+                "commands": bytes(ffi.buffer(self._commands, ffi.sizeof("rc_command") * n)),
+                "has": bytes(ffi.buffer(self._has, n))}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        _check_precision(state["precision"])
+        self.precision = state["precision"]
+        self.command_timeout_s = float(state["command_timeout_s"])
+        self._controllers = list(state["controllers"])
+        lib = build(self.precision)
+        ffi = lib.ffi
+        n = len(self._controllers)
+        for key, ctype in (("loops", "rc_loop"), ("params", "rc_params"),
+                           ("samples", "rc_sample"), ("commands", "rc_command")):
+            if len(state[key]) != ffi.sizeof(ctype) * n:
+                raise ValueError(f"firmware batch: the snapshot's {ctype} array has another "
+                                 "size")
+        if len(state["has"]) != n:
+            raise ValueError("firmware batch: the snapshot's command flags have another size")
+        self._attach(lib, state["loops"], state["params"])
+        ffi.memmove(self._samples, state["samples"], len(state["samples"]))
+        ffi.memmove(self._commands, state["commands"], len(state["commands"]))
+        ffi.memmove(self._has, state["has"], n)

@@ -97,6 +97,8 @@ SNAPSHOT_CLASSES: frozenset[tuple[str, str]] = frozenset({
     ("sim2d.clock", "Periodic"),
     ("sim2d.clock", "Scheduler"),
     ("sim2d.events", "Event"),
+    ("sim2d.firmware", "FirmwareBatch"),       # the C controllers: their states as bytes
+    ("sim2d.firmware", "FirmwareController"),  # (rebuilt from our own sources on load)
     ("sim2d.hardware", "SimHardware"),
     ("sim2d.hardware", "SimRadio"),
     ("sim2d.robot", "AsBuiltErrors"),

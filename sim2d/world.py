@@ -41,6 +41,7 @@ import numbers
 import pickle
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pymunk
@@ -55,7 +56,7 @@ from robot_ctrl import (
     wrap,
 )
 from robot_ctrl.estimators import MODES
-from robot_ctrl.runtime import ControlLoop
+from robot_ctrl.runtime import CommandLink, ControlLoop
 from sim2d import kernels
 from sim2d.actuators import actuate_ball
 from sim2d.ball import (
@@ -100,6 +101,12 @@ from sim2d.sensors import (
 )
 from vision.field import TEAMS, Field
 
+if TYPE_CHECKING:
+    from sim2d.firmware import FirmwareBatch, FirmwareController
+
+CONTROLLERS = ("python", "firmware")
+"""What a robot's controller runs on: robot_ctrl's Python, or its C99 firmware."""
+
 _WALL_RADIUS_M = 0.005
 _COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
 _MAX_TICKS = 2**53
@@ -139,7 +146,8 @@ class _Robot:
 
     def __init__(self, team: str, robot_id: int, index: int, body: pymunk.Body,
                  shape: pymunk.Shape, spec: SimRobotSpec, build: RobotBuild,
-                 config: ControllerConfig, mode: str, control_period_s: float) -> None:
+                 config: ControllerConfig, mode: str, control_period_s: float,
+                 firmware: FirmwareBatch | None = None) -> None:
         self.team = team
         self.robot_id = robot_id
         self.index = index
@@ -151,13 +159,24 @@ class _Robot:
         self.config = config
         self.mode = mode
         n = config.robot.wheel_count
-        self.controller = HeadingController(mode, config.robot, config.estimator,
-                                            dt_s=control_period_s, gains=config.gains)
-        self.controller.reset(wrap(body.angle))
-        self.hardware = SimHardware(n)
         self.radio = SimRadio()
-        self.loop = ControlLoop(self.controller, self.hardware, self.radio,
-                                period_s=control_period_s)
+        self.link: CommandLink = self.radio
+        self.hardware = SimHardware(n)
+        self.controller: HeadingController | FirmwareController
+        self.loop: ControlLoop | None = None
+        self.firmware_slot = -1  # index in the world's firmware batch (firmware robots)
+        self.last_firmware_command: MotionCommand | None = None
+        if firmware is None:
+            self.controller = HeadingController(mode, config.robot, config.estimator,
+                                                dt_s=control_period_s, gains=config.gains)
+            self.controller.reset(wrap(body.angle))
+            self.loop = ControlLoop(self.controller, self.hardware, self.radio,
+                                    period_s=control_period_s)
+        else:  # the C99 firmware, stepped with every firmware robot in one call
+            self.firmware_slot = len(firmware)
+            self.controller = firmware.add(mode, config.robot, config.estimator,
+                                           dt_s=control_period_s, gains=config.gains,
+                                           heading_rad=wrap(body.angle))
         self.kick_speed_mps = 0.0
         self.dribbler_on = False
         self.faults: FaultInjector | None = None  # World.inject_fault
@@ -201,6 +220,7 @@ class World:
         self._events: list[Event] = []
         self._robots: list[_Robot] = []
         self._by_key: dict[tuple[str, int], _Robot] = {}
+        self._firmware: dict[str, FirmwareBatch] = {}  # precision → its robots' batch
         self._started = False
         self._names: dict[int, str] = {}
 
@@ -239,7 +259,8 @@ class World:
     def add_robot(self, team: str, robot_id: int, x_m: float, y_m: float, theta_rad: float,
                   mode: str = "fusion", perfect: bool = False,
                   config: ControllerConfig | None = None,
-                  spec: SimRobotSpec | None = None) -> None:
+                  spec: SimRobotSpec | None = None, controller: str = "python",
+                  firmware_precision: str = "double") -> None:
         """Place a robot at rest; it runs ``robot_ctrl`` with estimator ``mode``.
 
         Args:
@@ -251,6 +272,11 @@ class World:
             perfect: build exactly to the nominal geometry (no mechanical error).
             config: the controller's configuration (nominal values it believes).
             spec: the simulated robot's true chassis, drive and build errors.
+            controller: "python" (``robot_ctrl``, the reference) or "firmware" (the C99
+                controller of ``robot_ctrl/c`` through :mod:`sim2d.firmware`; all firmware
+                robots of a world run in one call per control period; needs a C compiler).
+            firmware_precision: the firmware's real type, "double" (bit-identical to
+                the Python reference, so the same run) or "float32" (the robot's).
         """
         if self._started:
             raise ValueError("add_robot: robots must be added before the first step")
@@ -262,6 +288,12 @@ class World:
             raise ValueError(f"robot_id: {team} {robot_id} already exists")
         if mode not in MODES:
             raise ValueError(f"mode: must be one of {', '.join(MODES)}, got {mode!r}")
+        if controller not in CONTROLLERS:
+            raise ValueError(f"controller: must be one of {', '.join(CONTROLLERS)}, "
+                             f"got {controller!r}")
+        if firmware_precision not in ("double", "float32"):
+            raise ValueError("firmware_precision: must be 'double' or 'float32', "
+                             f"got {firmware_precision!r}")
         for name, value in (("x_m", x_m), ("y_m", y_m), ("theta_rad", theta_rad)):
             _finite_number(name, value)
         config = config if config is not None else ControllerConfig()
@@ -290,9 +322,17 @@ class World:
         shape.friction = chassis.friction
         if ball_xy is not None and shape.point_query(ball_xy).distance < self.ball_params.radius_m:
             raise ValueError("x_m, y_m: robot overlaps the ball")
-        self.space.add(body, shape)
+        firmware = None
+        if controller == "firmware":
+            firmware = self._firmware.get(firmware_precision)
+            if firmware is None:
+                from sim2d.firmware import FirmwareBatch  # compiles on first use
+
+                firmware = self._firmware[firmware_precision] = FirmwareBatch(
+                    firmware_precision)
         robot = _Robot(team, robot_id, len(self._robots), body, shape, spec, build, config, mode,
-                       self._control_period_s)
+                       self._control_period_s, firmware)
+        self.space.add(body, shape)
         self._robots.append(robot)
         self._by_key[(team, robot_id)] = robot
         self._names[body.id] = robot.name
@@ -442,7 +482,9 @@ class World:
         injector.add(fault, now_tick=self.tick)
         if robot.faults is None:
             robot.faults = injector
-            robot.loop.link = FaultyLink(robot.radio, injector)
+            robot.link = FaultyLink(robot.radio, injector)
+            if robot.loop is not None:
+                robot.loop.link = robot.link
 
     def robot_faults(self, team: str, robot_id: int) -> FaultInjector | None:
         """The robot's fault injector (its faults and counters), None without faults."""
@@ -684,6 +726,15 @@ class World:
             self._compass = CompassModel(suite.compass, n, np.random.default_rng(self._ss_compass))
             self._encoders = EncoderBank(suite.encoders, n, nw)
             self._encoders.reset(self._wheel[:, :, 1])
+        # Each firmware batch's robots (in the batch's order) and their world rows.
+        self._firmware_robots = {
+            precision: sorted((r for r in self._robots
+                               if r.loop is None and r.controller in batch),
+                              key=lambda r: r.firmware_slot)
+            for precision, batch in self._firmware.items()}
+        self._firmware_rows = {
+            precision: np.array([r.index for r in robots], dtype=np.intp)
+            for precision, robots in self._firmware_robots.items()}
         self._log_width = log_width(nw)
         self._log_blocks: list[np.ndarray] = []
         self._log_pos = np.zeros((n, 2))
@@ -818,6 +869,8 @@ class World:
         gyro_l = gyro.tolist()
         logging = self.log_enabled
         for r in self._robots:
+            if r.loop is None:
+                continue  # a firmware robot: stepped below, with its batch
             i = r.index
             c = compass_l[i] if compass_l is not None else None
             sample = SensorSample(tuple(speeds_l[i]), gyro_l[i], c)
@@ -836,8 +889,59 @@ class World:
                 self._log_pos[i] = r.body.position
                 self._log_setp[i] = out.speeds_mps
                 self._log_misc[i] = (ctrl.heading_rad, cmd.vx_mps, cmd.vy_mps, cmd.heading_rad)
+        if self._firmware:
+            self._run_firmware(k, speeds, gyro, compass_l)
         if logging:
             self._append_log(k, speeds, gyro, compass_l, current)
+
+    def _run_firmware(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
+                      compass: list[float] | None) -> None:
+        """The firmware robots' control period: readings into each batch's C arrays,
+        one ``rc_loop_step_batch`` call, voltages (and log values) out."""
+        from sim2d.firmware import set_sample_row
+
+        nw = self._nw
+        for precision, batch in self._firmware.items():
+            robots = self._firmware_robots[precision]
+            rows = self._firmware_rows[precision]
+            samples = batch.samples
+            samples["wheel_mps"][:, :nw] = speeds[rows]
+            samples["gyro_rad_s"] = gyro[rows]
+            samples["has_wheels"] = 1
+            samples["has_gyro"] = 1
+            if compass is None:
+                samples["has_compass"] = 0
+            else:
+                samples["compass_rad"] = [compass[i] for i in rows]
+                samples["has_compass"] = 1
+            for j, r in enumerate(robots):
+                if r.faults is not None:  # as the Python robots: faults between sensors
+                    i = r.index           # and controller, logged as received
+                    sample = r.faults.sample(k, SensorSample(
+                        tuple(speeds[i].tolist()), float(gyro[i]),
+                        None if compass is None else compass[i]))
+                    set_sample_row(samples, j, sample, nw)
+                    speeds[i], gyro[i] = sample.wheel_speeds_mps, sample.gyro_rad_s
+                    if compass is not None:
+                        compass[i] = sample.compass_rad
+                    r.faults.push_velocity(k, self._bodyv[i], r.body.mass, r.body.moment)
+                command = r.link.latest_command()
+                batch.has_command[j] = command is not None
+                if command is not None and command is not r.last_firmware_command:
+                    batch.set_command(j, command)
+                    r.last_firmware_command = command
+            batch.step()
+            out = batch.outputs
+            self._voltage[rows] = out["voltages_v"][:, :nw]
+            if self.log_enabled:
+                loops = batch.loops
+                for r in robots:
+                    self._log_pos[r.index] = r.body.position
+                self._log_setp[rows] = out["speeds_mps"][:, :nw]
+                self._log_misc[rows, 0] = loops["heading_rad"]
+                self._log_misc[rows, 1] = loops["vx_mps"]
+                self._log_misc[rows, 2] = loops["vy_mps"]
+                self._log_misc[rows, 3] = loops["command_heading_rad"]
 
     def _append_log(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
                     compass: list[float] | None, current: np.ndarray) -> None:

@@ -29,6 +29,7 @@ SOURCES: tuple[str, ...] = (
     "rc_pid.c",
     "rc_controller.c",
     "rc_batch.c",
+    "rc_loop.c",
 )
 """The C translation units, in dependency order (every one includes only ``rc.h``)."""
 

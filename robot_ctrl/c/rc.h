@@ -207,7 +207,9 @@ typedef struct rc_state {
     int32_t compass_rejections_in_row;
     rc_counters counters;
     /* controller */
-    rc_real heading_unwrapped_rad;
+    rc_real heading_unwrapped_rad; /* RC_DOUBLE: theta_u; float32: theta_u - 2 pi heading_turns,
+                                      the wrapped heading (rc_controller.c, whole turns) */
+    int32_t heading_turns;         /* float32: whole turns of theta_u (always 0 in RC_DOUBLE) */
     rc_real heading_error_rad;
     rc_real vx_ref_mps;
     rc_real vy_ref_mps;
@@ -225,6 +227,44 @@ int rc_init(rc_state *s, const rc_params *p, int32_t mode);
 int rc_reset(rc_state *s, const rc_params *p, rc_real heading_rad);
 void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_command *cmd,
              rc_output *out);
+
+/* The fixed-rate loop around rc_step (rc_loop.c; robot_ctrl/runtime.py's ControlLoop).
+ * The watchdog: a period with no new command, once more than timeout_periods have
+ * passed since the last one (or before the first), counts a watchdog stop; on the
+ * first such period the robot is commanded to stop translating and hold its heading. */
+typedef struct rc_loop {
+    rc_state ctl;
+    uint32_t timeout_periods;      /* command timeout in control periods */
+    uint32_t since_command;        /* periods since the last command */
+    uint8_t has_commanded;         /* a command arrived since init */
+    uint8_t stopped;               /* the watchdog's stop command was sent */
+    uint32_t steps;
+    uint32_t watchdog_stops;
+} rc_loop;
+
+/* What the robot's drivers and radio provide, each with the caller's context pointer
+ * (no globals: one rc_hal per robot or per board). read_sensors fills the period's
+ * readings (has_* flags for what arrived); latest_command returns 1 and fills *out when
+ * a new command arrived since the previous call, else 0; write_voltages applies the
+ * motor voltages (count = wheel count). */
+typedef struct rc_hal {
+    void *ctx;
+    void (*read_sensors)(void *ctx, rc_sample *out);
+    int (*latest_command)(void *ctx, rc_command *out);
+    void (*write_voltages)(void *ctx, const rc_real *voltages_v, int32_t count);
+} rc_hal;
+
+int rc_loop_init(rc_loop *loop, const rc_params *p, int32_t mode, uint32_t timeout_periods);
+/* One control period: sensors and radio through the callbacks, rc_step, voltages out. */
+void rc_loop_step(rc_loop *loop, const rc_params *p, const rc_hal *hal, rc_output *out);
+/* The same period from data already read (new_command NULL when none arrived). */
+void rc_loop_step_data(rc_loop *loop, const rc_params *p, const rc_sample *in,
+                       const rc_command *new_command, rc_output *out);
+/* Every robot of a simulated world in one call: loop i runs rc_loop_step_data with
+ * has_command[i] ? &commands[i] : NULL. */
+void rc_loop_step_batch(int32_t count, rc_loop *loops, const rc_params *params,
+                        const rc_sample *samples, const rc_command *commands,
+                        const uint8_t *has_command, rc_output *outputs);
 
 /* Batched step for a simulator (rc_batch.c): robot i runs
  *   rc_step(&states[i], &params[i], &samples[i], has_command[i] ? &commands[i] : NULL, &outputs[i]).
