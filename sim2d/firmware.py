@@ -16,18 +16,14 @@ hash of the sources and options.
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import math
 import os
-import shutil
-import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import robot_ctrl.c as rc_c
 from robot_ctrl import (
     ControllerConfig,
     ControllerGains,
@@ -39,12 +35,16 @@ from robot_ctrl import (
 )
 from robot_ctrl.c.config import INT_FIELDS, MODES, firmware_constants
 from robot_ctrl.estimators import EstimatorDiagnostics
+from sim2d.firmware_build import (
+    INSTALLED_WHEELS,
+    PRECISIONS,
+    cdef_text,
+    check_precision,
+    digest,
+    find_compiler,
+    make_ffibuilder,
+)
 
-PRECISIONS = ("double", "float32")
-"""Real types of the C build: host double (exact) or float32 (the robot's)."""
-
-_BEGIN = "/* --- cffi:begin"
-_END = "/* --- cffi:end --- */"
 _CACHE: dict[tuple[str, int, str], FirmwareLibrary] = {}
 
 
@@ -59,42 +59,8 @@ class FirmwareLibrary:
     path: Path
 
 
-def find_compiler() -> str | None:
-    """The C compiler a build uses (``$CC``, ``cc``, ``gcc`` or ``clang``), or None."""
-    for name in (os.environ.get("CC", ""), "cc", "gcc", "clang"):
-        if name:
-            found = shutil.which(name.split()[0])
-            if found:
-                return found
-    return None
-
-
-def cdef_text(precision: str, max_wheels: int = 8, with_config: bool = False) -> str:
-    """The declarations of ``rc.h`` that the binding sees (between its cffi markers)."""
-    _check_precision(precision)
-    text = (rc_c.SOURCE_DIR / rc_c.HEADER).read_text(encoding="utf-8")
-    start = text.index(_BEGIN)
-    start = text.index("\n", start) + 1
-    body = text[start:text.index(_END)]
-    real = "double" if precision == "double" else "float"
-    body = body.replace("RC_MAX_WHEELS", str(int(max_wheels)))
-    extra = "void rc_config_params(rc_params *out);\n" if with_config else ""
-    return f"typedef {real} rc_real;\n{body}{extra}"
-
-
 def _check_precision(precision: str) -> None:
-    if precision not in PRECISIONS:
-        raise ValueError(f"precision: must be one of {', '.join(PRECISIONS)}, got {precision!r}")
-
-
-def _digest(precision: str, max_wheels: int, header: str) -> str:
-    h = hashlib.sha256()
-    for path in (rc_c.SOURCE_DIR / rc_c.HEADER, *rc_c.source_paths()):
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
-    h.update(f"{precision}|{max_wheels}|{rc_c.COMPILE_FLAGS}|".encode())
-    h.update(header.encode())
-    return h.hexdigest()[:16]
+    check_precision(precision)
 
 
 def build(precision: str = "double", build_dir: str | Path | None = None,
@@ -112,58 +78,46 @@ def build(precision: str = "double", build_dir: str | Path | None = None,
         RuntimeError: no C compiler, or the sources do not compile.
     """
     _check_precision(precision)
-    import cffi  # a build-time dependency only
-
     header_text = Path(config_header).read_text(encoding="utf-8") if config_header else ""
-    digest = _digest(precision, max_wheels, header_text)
-    key = (precision, max_wheels, digest)
+    tag = digest(precision, max_wheels, header_text)
+    key = (precision, max_wheels, tag)
     if key in _CACHE:
         return _CACHE[key]
-    cc = find_compiler()
-    if cc is None:
+    if build_dir is None and not header_text and max_wheels == INSTALLED_WHEELS:
+        installed = _installed(precision, tag)
+        if installed is not None:
+            _CACHE[key] = installed
+            return installed
+    if find_compiler() is None:
         raise RuntimeError("no C compiler found (set $CC, or install gcc or clang)")
     root = Path(build_dir) if build_dir is not None else (
         Path(tempfile.gettempdir()) / f"smallsize-firmware-{os.getuid()}")
-    out_dir = root / f"{precision}-{digest}"
+    out_dir = root / f"{precision}-{tag}"
     out_dir.mkdir(parents=True, exist_ok=True)
-    name = f"_rc_{precision}_w{max_wheels}_{digest}"
+    name = f"_rc_{precision}_w{max_wheels}_{tag}"
     built_before = sorted(out_dir.glob(f"{name}*.so"))
     if built_before:  # the same sources and options were built here already
         built = _load(name, built_before[0], precision, max_wheels)
         _CACHE[key] = built
         return built
-    defines = [f"-DRC_MAX_WHEELS={max_wheels}"] + (["-DRC_DOUBLE"] if precision == "double"
-                                                   else [])
-    objects = []
-    for src in rc_c.source_paths():
-        obj = out_dir / (src.stem + ".o")
-        cmd = [cc, *rc_c.COMPILE_FLAGS, "-O2", "-fPIC", *defines, "-I", str(rc_c.SOURCE_DIR),
-               "-c", str(src), "-o", str(obj)]
-        done = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        if done.returncode != 0:
-            raise RuntimeError(f"compiling {src.name} failed:\n{done.stderr}")
-        objects.append(str(obj))
-    source = '#include "rc.h"\n'
-    include_dirs = [str(rc_c.SOURCE_DIR)]
-    if config_header:
-        cfg_dir = out_dir / "config"
-        cfg_dir.mkdir(exist_ok=True)
-        (cfg_dir / "rc_config.h").write_text(header_text, encoding="utf-8")
-        include_dirs.insert(0, str(cfg_dir))
-        source += ('#include "rc_config.h"\n'
-                   "void rc_config_params(rc_params *out)\n"
-                   "{\n    static const rc_params cfg = RC_CONFIG_INIT;\n    *out = cfg;\n}\n")
-    ffi = cffi.FFI()
-    ffi.cdef(cdef_text(precision, max_wheels, with_config=bool(config_header)))
-    ffi.set_source(
-        name, source, include_dirs=include_dirs, extra_objects=objects, libraries=["m"],
-        define_macros=[("RC_MAX_WHEELS", str(max_wheels))]
-        + ([("RC_DOUBLE", None)] if precision == "double" else []),
-        extra_compile_args=["-ffp-contract=off"])
+    ffi = make_ffibuilder(name, precision, max_wheels, out_dir, header_text)
     so_path = Path(ffi.compile(tmpdir=str(out_dir), verbose=False))
     built = _load(name, so_path, precision, max_wheels)
     _CACHE[key] = built
     return built
+
+
+def _installed(precision: str, tag: str) -> FirmwareLibrary | None:
+    """The build ``pip install`` made (``sim2d._rc_<precision>``), if it exists and was
+    built from the present sources."""
+    try:
+        module = importlib.import_module(f"sim2d._rc_{precision}")
+    except ImportError:
+        return None
+    if module.ffi.string(module.lib.rc_build_digest()).decode() != tag:
+        return None  # sources changed since the install (an editable checkout)
+    return FirmwareLibrary(module.ffi, module.lib, precision, INSTALLED_WHEELS,
+                           Path(module.__file__ or ""))
 
 
 def _load(name: str, so_path: Path, precision: str, max_wheels: int) -> FirmwareLibrary:
@@ -580,3 +534,19 @@ class FirmwareBatch:
         ffi.memmove(self._samples, state["samples"], len(state["samples"]))
         ffi.memmove(self._commands, state["commands"], len(state["commands"]))
         ffi.memmove(self._has, state["has"], n)
+
+
+__all__ = [
+    "PRECISIONS",
+    "FirmwareBatch",
+    "FirmwareController",
+    "FirmwareLibrary",
+    "build",
+    "cdef_text",
+    "command_timeout_periods",
+    "fill_params",
+    "find_compiler",
+    "set_command",
+    "set_sample",
+    "set_sample_row",
+]
