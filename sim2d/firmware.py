@@ -449,6 +449,24 @@ class FirmwareBatch:
             "watchdog_stops": (("watchdog_stops",), np.uint32),
             "steps": (("steps",), np.uint32)})
         self.has_command = np.frombuffer(ffi.buffer(self._has), dtype=np.uint8)[:n]
+        # Plain views of single fields (no structured-array lookup per period).
+        self.wheel_mps = self.samples["wheel_mps"]
+        self.gyro_rad_s = self.samples["gyro_rad_s"]
+        self.compass_rad = self.samples["compass_rad"]
+        self.has_wheels = self.samples["has_wheels"]
+        self.has_gyro = self.samples["has_gyro"]
+        self.has_compass = self.samples["has_compass"]
+        self.speeds_mps = self.outputs["speeds_mps"]
+        self.voltages_v = self.outputs["voltages_v"]
+        commanded = getattr(self, "commanded", np.zeros(0, dtype=np.uint8))
+        self.commanded = np.zeros(n, dtype=np.uint8)
+        self.commanded[:len(commanded)] = commanded[:n]
+
+        # What a simulator logs: the estimate and the command in force.
+        self.log_heading_rad = self.loops["heading_rad"]
+        self.log_vx_mps = self.loops["vx_mps"]
+        self.log_vy_mps = self.loops["vy_mps"]
+        self.log_command_heading_rad = self.loops["command_heading_rad"]
 
     def __len__(self) -> int:
         return len(self._controllers)
@@ -457,12 +475,14 @@ class FirmwareBatch:
         return any(c is controller for c in self._controllers)
 
     def set_command(self, index: int, command: MotionCommand) -> None:
-        """Write robot ``index``'s command row (flag it in :attr:`has_command` to send)."""
-        row = self.commands[index]
-        row["vx_mps"] = command.vx_mps
-        row["vy_mps"] = command.vy_mps
-        row["heading_rad"] = command.heading_rad
-        row["heading_unwrapped"] = 1 if command.heading_unwrapped else 0
+        """Write robot ``index``'s command row and mark it :attr:`commanded` (a team AI
+        that re-sends its command every period, as ``sim2d.hardware.SimRadio``)."""
+        c = self._commands[index]
+        c.vx_mps = command.vx_mps
+        c.vy_mps = command.vy_mps
+        c.heading_rad = command.heading_rad
+        c.heading_unwrapped = 1 if command.heading_unwrapped else 0
+        self.commanded[index] = 1
 
     def state_pointer(self, index: int) -> Any:
         """The ``rc_state *`` of robot ``index``."""
@@ -487,8 +507,10 @@ class FirmwareBatch:
         if lib.rc_loop_init(loop, ctrl.c_params, MODES[mode], timeout) != lib.RC_OK:
             raise ValueError("rc_loop_init refused the configuration")
         self._controllers.append(ctrl)
+        old_commands = bytes(ffi.buffer(self._commands, ffi.sizeof("rc_command") * n))
         self._attach(self._lib, old + bytes(ffi.buffer(loop)),
                      old_params + bytes(ffi.buffer(ctrl.c_params)))
+        ffi.memmove(self._commands, old_commands, len(old_commands))
         ctrl._slot = (self, len(self._controllers) - 1)
         ctrl.reset(heading_rad)
         return ctrl
@@ -497,7 +519,7 @@ class FirmwareBatch:
 
     def step(self) -> None:
         """One control period of every robot, from :attr:`samples` and the commands
-        flagged in :attr:`has_command` (cleared afterwards) into :attr:`outputs`."""
+        flagged in :attr:`has_command` into :attr:`outputs`."""
         n = len(self._controllers)
         self._lib.lib.rc_loop_step_batch(n, self._loops, self._params, self._samples,
                                          self._commands, self._has, self._outputs)
@@ -513,7 +535,8 @@ class FirmwareBatch:
                 "params": bytes(ffi.buffer(self._params, ffi.sizeof("rc_params") * n)),
                 "samples": bytes(ffi.buffer(self._samples, ffi.sizeof("rc_sample") * n)),
                 "commands": bytes(ffi.buffer(self._commands, ffi.sizeof("rc_command") * n)),
-                "has": bytes(ffi.buffer(self._has, n))}
+                "has": bytes(ffi.buffer(self._has, n)),
+                "commanded": bytes(self.commanded)}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         _check_precision(state["precision"])
@@ -530,6 +553,12 @@ class FirmwareBatch:
                                  "size")
         if len(state["has"]) != n:
             raise ValueError("firmware batch: the snapshot's command flags have another size")
+        import numpy as np
+
+        commanded = np.frombuffer(state["commanded"], dtype=np.uint8)
+        if len(commanded) != n:
+            raise ValueError("firmware batch: the snapshot's command marks have another size")
+        self.commanded = commanded.copy()
         self._attach(lib, state["loops"], state["params"])
         ffi.memmove(self._samples, state["samples"], len(state["samples"]))
         ffi.memmove(self._commands, state["commands"], len(state["commands"]))

@@ -165,7 +165,7 @@ class _Robot:
         self.controller: HeadingController | FirmwareController
         self.loop: ControlLoop | None = None
         self.firmware_slot = -1  # index in the world's firmware batch (firmware robots)
-        self.last_firmware_command: MotionCommand | None = None
+        self.firmware_precision = firmware.precision if firmware is not None else ""
         if firmware is None:
             self.controller = HeadingController(mode, config.robot, config.estimator,
                                                 dt_s=control_period_s, gains=config.gains)
@@ -180,6 +180,13 @@ class _Robot:
         self.kick_speed_mps = 0.0
         self.dribbler_on = False
         self.faults: FaultInjector | None = None  # World.inject_fault
+
+
+def _rows_selector(rows: list[int]) -> slice | np.ndarray:
+    """A slice when ``rows`` are consecutive (cheaper to index with), else an array."""
+    if rows and rows == list(range(rows[0], rows[0] + len(rows))):
+        return slice(rows[0], rows[0] + len(rows))
+    return np.array(rows, dtype=np.intp)
 
 
 class World:
@@ -462,6 +469,9 @@ class World:
                    for v in (command.vx_mps, command.vy_mps, command.heading_rad)):
             raise ValueError(f"command: must be finite, got {command}")
         robot.radio.command = command
+        if robot.firmware_slot >= 0:
+            batch = self._firmware[robot.firmware_precision]
+            batch.set_command(robot.firmware_slot, command)
 
     def set_radio_lost(self, team: str, robot_id: int, lost: bool) -> None:
         """Cut (or restore) a robot's radio; its watchdog then stops it."""
@@ -653,6 +663,9 @@ class World:
         state = self.__dict__.copy()
         state.pop("_buf_get", None)
         state.pop("_buf_set", None)
+        state.pop("_buf_pos", None)
+        state.pop("_firmware_rows", None)    # rebuilt on load
+        state.pop("_firmware_robots", None)
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -666,7 +679,9 @@ class World:
         if self._started:
             self._buf_get = pmb.Buffer()
             self._buf_set = pmb.Buffer()
+            self._buf_pos = pmb.Buffer()
             self._layout_bodies()
+            self._layout_firmware()
 
     # --------------------------------------------------------------- running
 
@@ -726,15 +741,7 @@ class World:
             self._compass = CompassModel(suite.compass, n, np.random.default_rng(self._ss_compass))
             self._encoders = EncoderBank(suite.encoders, n, nw)
             self._encoders.reset(self._wheel[:, :, 1])
-        # Each firmware batch's robots (in the batch's order) and their world rows.
-        self._firmware_robots = {
-            precision: sorted((r for r in self._robots
-                               if r.loop is None and r.controller in batch),
-                              key=lambda r: r.firmware_slot)
-            for precision, batch in self._firmware.items()}
-        self._firmware_rows = {
-            precision: np.array([r.index for r in robots], dtype=np.intp)
-            for precision, robots in self._firmware_robots.items()}
+        self._layout_firmware()
         self._log_width = log_width(nw)
         self._log_blocks: list[np.ndarray] = []
         self._log_pos = np.zeros((n, 2))
@@ -753,6 +760,7 @@ class World:
                 * (self._nominal_radius / believed_counts)[:, None])
         self._buf_get = pmb.Buffer()
         self._buf_set = pmb.Buffer()
+        self._buf_pos = pmb.Buffer()
         self._layout_bodies()
         self._started = True
 
@@ -780,6 +788,32 @@ class World:
         self._set_w = set_layout[pmb.BodyFields.ANGULAR_VELOCITY][0]
         self._set_array = np.zeros((self._batch_count, self._set_stride))
         self._direct = len(self._robots) + (self._ball_body is not None) <= 2
+        pos_layout = pmb.get_body_layout(pmb.BodyFields.POSITION)
+        self._pos_stride = pos_layout.float_stride
+        self._col_pos = pos_layout[pmb.BodyFields.POSITION][0]
+
+    def _layout_firmware(self) -> None:
+        """Each firmware batch's robots (in the batch's order) and their world rows."""
+        self._firmware_robots = {
+            precision: sorted((r for r in self._robots
+                               if r.loop is None and r.controller in batch),
+                              key=lambda r: r.firmware_slot)
+            for precision, batch in self._firmware.items()}
+        self._firmware_rows = {
+            precision: _rows_selector([r.index for r in robots])
+            for precision, robots in self._firmware_robots.items()}
+
+    def _log_positions(self) -> None:
+        """Every robot's position into the log row (one batch read of pymunk's bodies)."""
+        if self._direct:
+            for r in self._robots:
+                self._log_pos[r.index] = r.body.position
+            return
+        buf = self._buf_pos
+        buf.clear()
+        pmb.get_space_bodies(self.space, pmb.BodyFields.POSITION, buf)
+        data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._pos_stride)
+        self._log_pos[:] = data[self._robot_rows, self._col_pos:self._col_pos + 2]
 
     # --------------------------------------------------------------- one tick
 
@@ -886,62 +920,61 @@ class World:
             if logging:
                 ctrl = r.controller
                 cmd = ctrl.command
-                self._log_pos[i] = r.body.position
                 self._log_setp[i] = out.speeds_mps
                 self._log_misc[i] = (ctrl.heading_rad, cmd.vx_mps, cmd.vy_mps, cmd.heading_rad)
         if self._firmware:
             self._run_firmware(k, speeds, gyro, compass_l)
         if logging:
+            self._log_positions()
             self._append_log(k, speeds, gyro, compass_l, current)
 
     def _run_firmware(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
                       compass: list[float] | None) -> None:
         """The firmware robots' control period: readings into each batch's C arrays,
-        one ``rc_loop_step_batch`` call, voltages (and log values) out."""
+        one ``rc_loop_step_batch`` call, voltages (and log values) out.
+
+        Commands are written to the batch when set (:meth:`command`); a robot with
+        faults or a lost radio takes the per-robot path of the Python robots (faults
+        between its sensors and its controller, its link asked every period)."""
         from sim2d.firmware import set_sample_row
 
         nw = self._nw
         for precision, batch in self._firmware.items():
             robots = self._firmware_robots[precision]
             rows = self._firmware_rows[precision]
-            samples = batch.samples
-            samples["wheel_mps"][:, :nw] = speeds[rows]
-            samples["gyro_rad_s"] = gyro[rows]
-            samples["has_wheels"] = 1
-            samples["has_gyro"] = 1
+            batch.wheel_mps[:, :nw] = speeds[rows]
+            batch.gyro_rad_s[:] = gyro[rows]
+            batch.has_wheels[:] = 1
+            batch.has_gyro[:] = 1
             if compass is None:
-                samples["has_compass"] = 0
+                batch.has_compass[:] = 0
             else:
-                samples["compass_rad"] = [compass[i] for i in rows]
-                samples["has_compass"] = 1
+                batch.compass_rad[:] = np.asarray(compass)[rows]
+                batch.has_compass[:] = 1
+            batch.has_command[:] = batch.commanded
             for j, r in enumerate(robots):
+                if r.faults is None and not r.radio.lost:
+                    continue
+                i = r.index
                 if r.faults is not None:  # as the Python robots: faults between sensors
-                    i = r.index           # and controller, logged as received
-                    sample = r.faults.sample(k, SensorSample(
-                        tuple(speeds[i].tolist()), float(gyro[i]),
+                    sample = r.faults.sample(k, SensorSample(  # and controller, logged
+                        tuple(speeds[i].tolist()), float(gyro[i]),  # as received
                         None if compass is None else compass[i]))
-                    set_sample_row(samples, j, sample, nw)
+                    set_sample_row(batch.samples, j, sample, nw)
                     speeds[i], gyro[i] = sample.wheel_speeds_mps, sample.gyro_rad_s
                     if compass is not None:
                         compass[i] = sample.compass_rad
                     r.faults.push_velocity(k, self._bodyv[i], r.body.mass, r.body.moment)
-                command = r.link.latest_command()
-                batch.has_command[j] = command is not None
-                if command is not None and command is not r.last_firmware_command:
-                    batch.set_command(j, command)
-                    r.last_firmware_command = command
+                batch.has_command[j] = r.link.latest_command() is not None
             batch.step()
-            out = batch.outputs
-            self._voltage[rows] = out["voltages_v"][:, :nw]
+            self._voltage[rows] = batch.voltages_v[:, :nw]
             if self.log_enabled:
-                loops = batch.loops
-                for r in robots:
-                    self._log_pos[r.index] = r.body.position
-                self._log_setp[rows] = out["speeds_mps"][:, :nw]
-                self._log_misc[rows, 0] = loops["heading_rad"]
-                self._log_misc[rows, 1] = loops["vx_mps"]
-                self._log_misc[rows, 2] = loops["vy_mps"]
-                self._log_misc[rows, 3] = loops["command_heading_rad"]
+                self._log_setp[rows] = batch.speeds_mps[:, :nw]
+                misc = self._log_misc
+                misc[rows, 0] = batch.log_heading_rad
+                misc[rows, 1] = batch.log_vx_mps
+                misc[rows, 2] = batch.log_vy_mps
+                misc[rows, 3] = batch.log_command_heading_rad
 
     def _append_log(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
                     compass: list[float] | None, current: np.ndarray) -> None:

@@ -1,0 +1,110 @@
+"""Tier C: the C controller closed-loop with the simulator, against the Python run.
+
+One robot on the Division B field flies a seeded mission: every 2 s a new heading
+target (steps of up to π, both ways, so it turns many whole turns) and a translation
+towards a new waypoint within 2 m of the centre (steered from the true position, as a
+team AI steers from the camera). Each run is the same world, seed and mission; only the
+controller differs.
+
+* The double build is the Python reference bit for bit, so its closed loop is too:
+  every logged value equal (0 rad).
+* The float32 build: its arithmetic differs from the reference in the last bit (≈ 1e-7
+  relative), and the loop amplifies that where the plant is discontinuous — an encoder
+  count (2.96e-5 m of wheel travel, ≈ 1e-4 rad of robot heading per count on one wheel)
+  arrives one period earlier or later. So the true heading of the float32 run follows
+  the Python run within a few 1e-4 rad, not within float32 rounding; for fusion and
+  kalman, which the compass anchors, the difference does not grow with time. Measured
+  over 10 simulated minutes (seed 5): settled difference median ≈ 5e-5 rad, max ≈ 3e-4
+  rad (fusion), similar for kalman; over 60 s the same. The encoder baseline drifts
+  (the paper's point), so it is judged statistically: its heading error against the
+  target has the same size in both runs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robot_ctrl import MotionCommand
+from sim2d import Field, World
+from sim2d.firmware import find_compiler
+
+pytestmark = pytest.mark.skipif(find_compiler() is None,
+                                reason="no C compiler: the firmware cannot be built")
+
+SEGMENT_S = 2.0
+PERIODS_PER_SEGMENT = 280  # 2 s at 140 Hz
+
+
+def mission(controller: str, precision: str, mode: str, seconds: float, seed: int = 5):
+    """Fly the mission; returns (log, targets per segment)."""
+    world = World(Field.division_b(), seed=seed)
+    world.add_robot("blue", 0, 0.0, 0.0, 0.3, mode=mode, controller=controller,
+                    firmware_precision=precision)
+    rng = np.random.default_rng(seed)
+    target = 0.3
+    targets = []
+    for _ in range(int(seconds / SEGMENT_S)):
+        target += rng.uniform(-math.pi, math.pi)
+        wx, wy = rng.uniform(-2.0, 2.0, size=2)
+        _, _, x, y, theta = world.robot_poses()[0]
+        dx, dy = wx - x, wy - y
+        # World-frame velocity ≤ 0.8 m/s that reaches the waypoint within the segment
+        # at most (no overshoot towards the walls).
+        scale = min(1.0 / SEGMENT_S, 0.8 / max(math.hypot(dx, dy), 1e-9))
+        gx, gy = dx * scale, dy * scale
+        c, s = math.cos(theta), math.sin(theta)        # into the robot frame (X right,
+        vx, vy = gx * s - gy * c, gx * c + gy * s      # Y forward)
+        world.command("blue", 0, MotionCommand(vx, vy, target, heading_unwrapped=True))
+        targets.append(target)
+        world.run_for(SEGMENT_S)
+    return world.robot_log("blue", 0), np.array(targets)
+
+
+def settled(log, targets) -> tuple[np.ndarray, np.ndarray]:
+    """True heading at the end of each segment and its error against the target."""
+    ends = log.theta_unwrapped_rad[PERIODS_PER_SEGMENT - 1::PERIODS_PER_SEGMENT]
+    ends = ends[:len(targets)]
+    return ends, ends - targets[:len(ends)]
+
+
+@pytest.mark.parametrize("mode", ["fusion", "kalman", "encoder"])
+def test_the_double_build_flies_the_python_mission_bit_for_bit(mode):
+    python, _ = mission("python", "double", mode, 20.0)
+    firmware, _ = mission("firmware", "double", mode, 20.0)
+    for name, value in vars(python).items():
+        if isinstance(value, np.ndarray):
+            assert np.array_equal(value, getattr(firmware, name), equal_nan=True), name
+
+
+def check_float32(mode: str, seconds: float) -> None:
+    python, targets = mission("python", "double", mode, seconds)
+    firmware, _ = mission("firmware", "float32", mode, seconds)
+    turns = abs(targets[-1] - targets[0]) / (2 * math.pi)
+    assert np.ptp(targets) / (2 * math.pi) > 2.0 or turns > 2.0   # it turned whole turns
+    ends_p, err_p = settled(python, targets)
+    ends_f, err_f = settled(firmware, targets)
+    if mode == "encoder":
+        # Both drift alike: RMS error against the target within 30 % of each other.
+        rms_p, rms_f = np.sqrt(np.mean(err_p**2)), np.sqrt(np.mean(err_f**2))
+        assert abs(rms_f - rms_p) <= 0.3 * rms_p + 1e-3, (rms_p, rms_f)
+        return
+    diff = np.abs(ends_f - ends_p)
+    assert np.median(diff) < 1.5e-4, np.median(diff)
+    assert diff.max() < 1e-3, diff.max()
+    # Not growing: the last third is no worse than twice the first third.
+    third = len(diff) // 3
+    assert np.median(diff[-third:]) < 2.0 * np.median(diff[:third]) + 1e-4
+
+
+@pytest.mark.parametrize("mode", ["fusion", "kalman", "encoder"])
+def test_the_float32_build_follows_the_python_mission_for_a_minute(mode):
+    check_float32(mode, 60.0)
+
+
+@pytest.mark.claims
+@pytest.mark.parametrize("mode", ["fusion", "kalman", "encoder"])
+def test_the_float32_build_follows_the_python_mission_for_ten_minutes(mode):
+    check_float32(mode, 600.0)
