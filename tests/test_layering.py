@@ -76,6 +76,24 @@ def test_ground_floor_imports_only_the_standard_library(package):
     assert offenders == []
 
 
+def test_sslproto_takes_only_the_protobuf_runtime_from_google():
+    """The ``google`` exception of the ground floor is the protobuf runtime, nothing else
+    under that namespace."""
+    if not (ROOT / "sslproto").is_dir():
+        pytest.skip("no sslproto package")
+    offenders = []
+    for f in _files("sslproto"):
+        tree = ast.parse(f.read_text(encoding="utf-8"), filename=str(f))
+        for node in ast.walk(tree):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            offenders += [f"{f.relative_to(ROOT)}:{node.lineno} imports {name}"
+                          for name in names
+                          if name.split(".")[0] == "google"
+                          and name.split(".")[:2] != ["google", "protobuf"]]
+    assert offenders == []
+
+
 def test_the_check_sees_a_forbidden_arrow(tmp_path):
     """The scanner itself: a strategy module importing the simulator is found,
     also when the import hides in a function."""

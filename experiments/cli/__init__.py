@@ -13,6 +13,7 @@ thin and call library functions:
 * :mod:`.config` — ``config dump|check``
 * :mod:`.firmware` — ``firmware config`` (the C controller's constants)
 * :mod:`.fuzz` — ``fuzz TARGET --seconds N`` (fuzzing every reader of outside data)
+* :mod:`.log` — ``log info|play`` (SSL log files: summarize, publish at the recorded pace)
 
 Exit codes: 0 success, 2 bad input or output (one line on stderr,
 ``smallsize CMD: --flag: reason``; usage errors too), 130 interrupted (Ctrl-C or
@@ -37,6 +38,7 @@ from experiments.cli import (
     config,
     firmware,
     fuzz,
+    log,
     match,
     measure,
     reproduce,
@@ -66,6 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
     config.register(sub)
     firmware.register(sub)
     fuzz.register(sub)
+    log.register(sub)
     return parser
 
 
