@@ -189,8 +189,22 @@ def set_sample_row(samples: Any, row: int, sample: SensorSample, wheel_count: in
     samples["compass_rad"][row] = 0.0 if c is None else c
 
 
+RATE_COMMAND_REFUSAL = "rate commands are not in the C controller yet"
+"""Why a :class:`MotionCommand` with ``yaw_rate_rad_s`` is refused by the firmware path."""
+
+
+def refuse_rate_command(command: MotionCommand) -> None:
+    """ValueError for a rate command (``yaw_rate_rad_s`` set): ``robot_ctrl/c`` has no
+    rate mode yet, and silently holding the heading instead would be a different robot."""
+    if getattr(command, "yaw_rate_rad_s", None) is not None:
+        raise ValueError(f"command: {RATE_COMMAND_REFUSAL} (yaw_rate_rad_s="
+                         f"{command.yaw_rate_rad_s!r}); use the Python controller")
+
+
 def set_command(c_command: Any, command: MotionCommand) -> None:
-    """Copy a :class:`MotionCommand` into an ``rc_command``."""
+    """Copy a :class:`MotionCommand` into an ``rc_command`` (a rate command raises
+    ValueError: :func:`refuse_rate_command`)."""
+    refuse_rate_command(command)
     c_command.vx_mps = command.vx_mps
     c_command.vy_mps = command.vy_mps
     c_command.heading_rad = command.heading_rad
@@ -476,7 +490,9 @@ class FirmwareBatch:
 
     def set_command(self, index: int, command: MotionCommand) -> None:
         """Write robot ``index``'s command row and mark it :attr:`commanded` (a team AI
-        that re-sends its command every period, as ``sim2d.hardware.SimRadio``)."""
+        that re-sends its command every period, as ``sim2d.hardware.SimRadio``); a rate
+        command raises ValueError (:func:`refuse_rate_command`)."""
+        refuse_rate_command(command)
         c = self._commands[index]
         c.vx_mps = command.vx_mps
         c.vy_mps = command.vy_mps
@@ -567,6 +583,7 @@ class FirmwareBatch:
 
 __all__ = [
     "PRECISIONS",
+    "RATE_COMMAND_REFUSAL",
     "FirmwareBatch",
     "FirmwareController",
     "FirmwareLibrary",
@@ -575,6 +592,7 @@ __all__ = [
     "command_timeout_periods",
     "fill_params",
     "find_compiler",
+    "refuse_rate_command",
     "set_command",
     "set_sample",
     "set_sample_row",

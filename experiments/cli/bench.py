@@ -1,4 +1,5 @@
-"""``smallsize bench control|sim|render|vision`` (``bench match`` joins from :mod:`.match`)."""
+"""``smallsize bench control|sim|render|vision|firmware`` (``bench match`` joins from
+:mod:`.match`)."""
 
 from __future__ import annotations
 
@@ -24,13 +25,27 @@ def _cmd_bench_sim(args: argparse.Namespace) -> int:
     from experiments.bench import bench_sim
 
     result = bench_sim()
+    fw = result.rtf_12_robots_firmware
     if args.json:
-        print(json.dumps({"rtf_single": round(result.rtf_single, 2),
-                          "rtf_12_robots": round(result.rtf_12_robots, 2)}))
+        print(json.dumps({
+            "rtf_single": round(result.rtf_single, 2),
+            "rtf_12_robots": round(result.rtf_12_robots, 2),
+            "rtf_12_robots_firmware": None if fw is None else round(fw, 2),
+            "firmware_speedup": (None if result.firmware_speedup is None
+                                 else round(result.firmware_speedup, 2)),
+            "reference": {"pymunk_alone_rtf": round(result.reference_pymunk_rtf, 1)}}))
         return 0
     print("Simulated seconds per wall second (median of 5 runs of 5 s)")
     print(f"  one robot, lab floor             {result.rtf_single:7.1f} x real time")
-    print(f"  12 robots + ball, Division B     {result.rtf_12_robots:7.1f} x real time")
+    print(f"  12 robots + ball, Division B     {result.rtf_12_robots:7.1f} x real time "
+          "(Python controllers)")
+    if fw is None:
+        print("  12 robots, firmware controllers  (no C compiler)")
+    else:
+        print(f"  12 robots, firmware controllers  {fw:7.1f} x real time "
+              f"({result.firmware_speedup:.2f}x the Python controllers)")
+    print(f"  reference: pymunk alone, same bodies {result.reference_pymunk_rtf:7.1f} "
+          "x real time")
     return 0
 
 
@@ -64,6 +79,43 @@ def _cmd_bench_vision(args: argparse.Namespace) -> int:
 
 
 
+def _cmd_bench_firmware(args: argparse.Namespace) -> int:
+    from experiments.cli.common import fail
+
+    try:
+        import unicorn  # noqa: F401
+    except ImportError:
+        return fail("bench firmware", "unicorn is not installed: pip install 'unicorn>=2.1'")
+    from experiments.firmware_bench import bench_firmware
+    from experiments.firmware_target import MISSING_TOOLCHAIN, ToolchainError, find_toolchain
+
+    if find_toolchain() is None:
+        return fail("bench firmware", MISSING_TOOLCHAIN)
+    if not 1.0 <= args.seconds <= 600.0:
+        return fail("bench firmware", f"--seconds: must be in [1, 600], got {args.seconds:g}")
+    try:
+        result = bench_firmware(seconds=args.seconds, seed=args.seed)
+    except (ToolchainError, RuntimeError) as exc:
+        return fail("bench firmware", exc)
+    report = result.as_json()
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(f"float32 rc_step on an emulated Cortex-M4, {result.steps_per_mode} steps per mode")
+    for mode, cost in result.modes.items():
+        print(f"  {mode:8s} instructions median {cost.instructions_median:6.0f} max "
+              f"{cost.instructions_max:5d}   cycles (estimate) median {cost.cycles_median:6.0f}"
+              f" max {cost.cycles_max:5d}   bit-identical to the host: {cost.bit_identical}")
+    print(f"  text {result.text_bytes} B (librc.a), {result.elf_text_bytes} B (bench ELF); "
+          f"state {result.state_bytes} B; stack {result.stack_bytes} B")
+    print("host, µs per step: FirmwareController "
+          + ", ".join(f"{k} {v:.2f}" for k, v in result.host_step_us.items())
+          + "; bare cffi call " + ", ".join(f"{k} {v:.2f}" for k, v in result.host_call_us.items())
+          + f"; rc_step_batch of 12, per robot {result.host_batch_us_per_robot:.3f}")
+    print("reference: " + ", ".join(f"{k} {v}" for k, v in result.reference.items()))
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     """Add ``bench`` to the ``smallsize`` subcommands; returns its group (other modules
     add their targets to it)."""
@@ -81,4 +133,11 @@ def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     vis = bench_sub.add_parser("vision", help="vision pipeline frames per second")
     vis.add_argument("--json", action="store_true", help="print JSON")
     vis.set_defaults(func=_cmd_bench_vision)
+    fw = bench_sub.add_parser("firmware", help="the float32 C step on an emulated Cortex-M4 "
+                              "and on the host (needs arm-none-eabi-gcc and unicorn)")
+    fw.add_argument("--json", action="store_true", help="print JSON")
+    fw.add_argument("--seconds", type=float, default=60.0,
+                    help="simulated seconds of stimulus per mode (default 60)")
+    fw.add_argument("--seed", type=int, default=1, help="stimulus seed (default 1)")
+    fw.set_defaults(func=_cmd_bench_firmware)
     return bench_sub

@@ -288,6 +288,10 @@ rc_real rc_yaw_rate(const rc_kin_params *k, const rc_real *speeds);
 /* Python's semantics where C's obvious call differs (rc_math.c) */
 rc_real rc_hypot(rc_real x, rc_real y);
 rc_real rc_square_like_python(rc_real x);
+/* Portable single-precision sine and cosine: IEEE +, -, * only, so the host and the
+ * Cortex-M4 give the same bits (rc_math.c; both builds define them, float32 uses them) */
+float rc_sinf(float x_rad);
+float rc_cosf(float x_rad);
 rc_real rc_min(rc_real a, rc_real b);
 rc_real rc_max(rc_real a, rc_real b);
 
@@ -310,7 +314,7 @@ rc_real rc_fusion_update(rc_state *s, const rc_params *p, const rc_sample *in);
 void rc_kalman_reset(rc_state *s, const rc_params *p, rc_real heading_rad);
 rc_real rc_kalman_update(rc_state *s, const rc_params *p, const rc_sample *in);
 
-/* Math of the chosen precision (float32: the single-precision libm calls). */
+/* Math of the chosen precision (float32: single-precision libm calls, our own sine and cosine). */
 #ifdef RC_DOUBLE
 #define RC_SQRT sqrt
 #define RC_FABS fabs
@@ -321,8 +325,8 @@ rc_real rc_kalman_update(rc_state *s, const rc_params *p, const rc_sample *in);
 #define RC_SQRT sqrtf
 #define RC_FABS fabsf
 #define RC_FMOD fmodf
-#define RC_COS cosf
-#define RC_SIN sinf
+#define RC_COS rc_cosf /* not libm cosf/sinf: glibc and newlib differ in the last bit */
+#define RC_SIN rc_sinf
 #endif
 
 #endif /* RC_H */

@@ -10,10 +10,49 @@
  *  6. per wheel  V = f kv m* + kp (m* - m) + ki int(m* - m) dt, clamped to the supply
  *     and to the current limit |V - kv m| <= I_max R_w, integrating only when not clamped.
  * A non-finite command is ignored and counted; missing readings never reach the outputs.
+ *
+ * Whole turns (float32 build only). A float32 theta_u loses resolution as it grows (its
+ * spacing is 6e-5 rad at 100 turns, 1e-3 rad at 2 000), so there theta_u = 2 pi n + r is
+ * kept as an integer n (heading_turns) and the remainder r = theta in [-pi, pi)
+ * (heading_unwrapped_rad). Step 1 becomes n += 1 when theta - r < -pi, n -= 1 when
+ * theta - r >= pi (the two branches of wrap), r = theta; the unwrapped error of step 2 is
+ * e = (target - 2 pi n) - r with 2 pi n subtracted exactly (minus_turns); the PID's
+ * measurement is r, its previous measurement moved by -2 pi dn when n changes. The
+ * RC_DOUBLE build keeps theta_u itself (n = 0), bit-identical to the Python reference.
  */
 #include <math.h>
 
 #include "rc.h"
+
+#ifndef RC_DOUBLE
+/* 2 pi = C1 + C2 + C3 (Cody-Waite): C1 = 201/32 (8 significant bits) and C2 = 127/65536
+ * (7 bits), so n C1 and n C2 are exact floats for |n| < 2^16; C3 is 2 pi - C1 - C2 rounded
+ * to float32, 2.2e-14 rad from the exact remainder. */
+#define RC_TWO_PI_1 0x1.92p+2f
+#define RC_TWO_PI_2 0x1.fcp-10f
+#define RC_TWO_PI_3 (-0x1.5777a6p-19f)
+
+/* x - 2 pi n. For x within a few turns of 2 pi n (Sterbenz: x - n C1 is exact) the result
+ * is x - 2 pi n rounded twice at its own size, plus |n| 2.2e-14 rad: the turns part is
+ * exact. (Beyond 2^16 turns n C1 rounds at the size of x's own float32 spacing.) */
+static float minus_turns(float x, int32_t n)
+{
+    float f = (float)n;
+    return ((x - f * RC_TWO_PI_1) - f * RC_TWO_PI_2) - f * RC_TWO_PI_3;
+}
+
+/* theta_u = 2 pi n + r  ->  2 pi n' + theta, with wrap's branch deciding the turn. */
+static void unwrap_turns(rc_state *s, const rc_params *p, float theta)
+{
+    float d = theta - s->heading_unwrapped_rad;
+    int32_t dn = d < -p->pi ? 1 : (d >= p->pi ? -1 : 0);
+    if (dn != 0) {
+        s->heading_turns += dn;
+        s->pid.previous = minus_turns(s->pid.previous, dn); /* the same theta_u, new n */
+    }
+    s->heading_unwrapped_rad = theta;
+}
+#endif
 
 int rc_init(rc_state *s, const rc_params *p, int32_t mode)
 {
@@ -50,6 +89,7 @@ int rc_reset(rc_state *s, const rc_params *p, rc_real heading_rad)
         break;
     }
     s->heading_unwrapped_rad = s->heading_rad;
+    s->heading_turns = 0;
     rc_pid_reset(&s->pid, s->heading_unwrapped_rad);
     s->command.vx_mps = RC_LIT(0.0);
     s->command.vy_mps = RC_LIT(0.0);
@@ -144,12 +184,20 @@ void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_comm
         theta = rc_encoder_update(s, p, in);
         break;
     }
+#ifdef RC_DOUBLE
     s->heading_unwrapped_rad = rc_unwrap_step(p, s->heading_unwrapped_rad, theta);
+#else
+    unwrap_turns(s, p, theta);
+#endif
 
-    /* 2., 3. heading error and PID */
+    /* 2., 3. heading error and PID (float32: heading_unwrapped_rad is r, see above) */
     target = s->command.heading_rad;
     if (s->command.heading_unwrapped || !rc_is_wrapped(p, target)) {
+#ifdef RC_DOUBLE
         error = target - s->heading_unwrapped_rad;
+#else
+        error = minus_turns(target, s->heading_turns) - s->heading_unwrapped_rad;
+#endif
     } else {
         error = rc_wrap(p, target - theta);
     }

@@ -2,8 +2,8 @@
 
 One robot on the Division B field flies a seeded mission: every 2 s a new heading
 target (steps of up to π, both ways, so it turns many whole turns) and a translation
-towards a new waypoint within 2 m of the centre (steered from the true position, as a
-team AI steers from the camera). Each run is the same world, seed and mission; only the
+towards a new waypoint within 2 m of the centre (re-steered at 10 Hz from the true
+pose, as a team AI steers from the camera). Each run is the same world, seed and mission; only the
 controller differs.
 
 * The double build is the Python reference bit for bit, so its closed loop is too:
@@ -35,6 +35,7 @@ pytestmark = pytest.mark.skipif(find_compiler() is None,
                                 reason="no C compiler: the firmware cannot be built")
 
 SEGMENT_S = 2.0
+STEERS_PER_SEGMENT = 20
 PERIODS_PER_SEGMENT = 280  # 2 s at 140 Hz
 
 
@@ -49,17 +50,20 @@ def mission(controller: str, precision: str, mode: str, seconds: float, seed: in
     for _ in range(int(seconds / SEGMENT_S)):
         target += rng.uniform(-math.pi, math.pi)
         wx, wy = rng.uniform(-2.0, 2.0, size=2)
-        _, _, x, y, theta = world.robot_poses()[0]
-        dx, dy = wx - x, wy - y
-        # World-frame velocity ≤ 0.8 m/s that reaches the waypoint within the segment
-        # at most (no overshoot towards the walls).
-        scale = min(1.0 / SEGMENT_S, 0.8 / max(math.hypot(dx, dy), 1e-9))
-        gx, gy = dx * scale, dy * scale
-        c, s = math.cos(theta), math.sin(theta)        # into the robot frame (X right,
-        vx, vy = gx * s - gy * c, gx * c + gy * s      # Y forward)
-        world.command("blue", 0, MotionCommand(vx, vy, target, heading_unwrapped=True))
         targets.append(target)
-        world.run_for(SEGMENT_S)
+        for step in range(STEERS_PER_SEGMENT):  # re-steered at 10 Hz from the true pose
+            _, _, x, y, theta = world.robot_poses()[0]
+            dx, dy = wx - x, wy - y
+            left_s = SEGMENT_S * (1.0 - step / STEERS_PER_SEGMENT)
+            # World-frame velocity ≤ 0.8 m/s that reaches the waypoint by the segment's
+            # end at most (no overshoot towards the walls), into the robot frame
+            # (X right = (sin θ, −cos θ), Y forward = (cos θ, sin θ)).
+            scale = min(1.0 / left_s, 0.8 / max(math.hypot(dx, dy), 1e-9))
+            gx, gy = dx * scale, dy * scale
+            c, s = math.cos(theta), math.sin(theta)
+            vx, vy = gx * s - gy * c, gx * c + gy * s
+            world.command("blue", 0, MotionCommand(vx, vy, target, heading_unwrapped=True))
+            world.run_for(SEGMENT_S / STEERS_PER_SEGMENT)
     return world.robot_log("blue", 0), np.array(targets)
 
 
