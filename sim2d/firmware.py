@@ -308,15 +308,32 @@ class FirmwareController:
 
     def step(self, sample: SensorSample, command: MotionCommand | None = None) -> WheelCommand:
         """One control period. ``command=None`` keeps the previous command."""
-        set_sample(self._sample, sample, self._n)
+        n = self._n
+        c_sample = self._sample
+        ws = sample.wheel_speeds_mps
+        if ws is not None and len(ws) == n and None not in ws:  # the common case, fast
+            c_sample.wheel_mps[0:n] = ws
+            c_sample.has_wheels = 1
+            g, c = sample.gyro_rad_s, sample.compass_rad
+            if g is None:
+                c_sample.has_gyro = 0
+            else:
+                c_sample.has_gyro = 1
+                c_sample.gyro_rad_s = g
+            if c is None:
+                c_sample.has_compass = 0
+            else:
+                c_sample.has_compass = 1
+                c_sample.compass_rad = c
+        else:
+            set_sample(c_sample, sample, n)
         cmd = self._lib.ffi.NULL
         if command is not None:
             set_command(self._command, command)
             cmd = self._command
-        self._lib.lib.rc_step(self._state, self._params, self._sample, cmd, self._out)
-        n = self._n
-        self.last_output = WheelCommand(tuple(self._out.speeds_mps[0:n]),
-                                        tuple(self._out.voltages_v[0:n]))
+        out = self._out
+        self._lib.lib.rc_step(self._state, self._params, c_sample, cmd, out)
+        self.last_output = WheelCommand(tuple(out.speeds_mps[0:n]), tuple(out.voltages_v[0:n]))
         return self.last_output
 
     @property
