@@ -14,10 +14,13 @@ controller differs.
   arrives one period earlier or later. So the true heading of the float32 run follows
   the Python run within a few 1e-4 rad, not within float32 rounding; for fusion and
   kalman, which the compass anchors, the difference does not grow with time. Measured
-  over 10 simulated minutes (seed 5): settled difference median ≈ 5e-5 rad, max ≈ 3e-4
-  rad (fusion), similar for kalman; over 60 s the same. The encoder baseline drifts
-  (the paper's point), so it is judged statistically: its heading error against the
-  target has the same size in both runs.
+  at the end of each 2 s segment (seed 5): over 10 simulated minutes (5.9 turns of
+  target span) median 6.3e-5 / 6.0e-5 rad, max 3.0e-4 / 3.7e-4 rad (fusion / kalman),
+  first third 6.4e-5 / 5.9e-5, last third 6.5e-5 / 6.7e-5; over 60 s median
+  5.9e-5 / 9.1e-5, max 2.5e-4 / 3.1e-4. So the issue's 1e-4 rad holds for the median,
+  not for every instant. The encoder baseline drifts (the paper's point), so it is
+  judged statistically: its RMS heading error against the target is the same size in
+  both runs (10 min: 2.3786 and 2.3786 rad).
 """
 
 from __future__ import annotations
