@@ -34,6 +34,10 @@ LEAVES = [
     ["bench", "vision"],
     ["bench", "match"],
     ["firmware", "config", "--out", "rc_config.h"],
+    ["firmware", "build", "--target", "cortex-m4", "--out", "fw"],
+    ["bench", "firmware"],
+    ["log", "info", "match.log"],
+    ["log", "play", "match.log"],
 ]
 
 
