@@ -35,6 +35,16 @@ class HeadingController:
        clamped to the supply and to the current limit
        (``|V − kv·m| ≤ I_max·R_w``), integrating only when not clamped.
 
+    Rate mode (``MotionCommand.yaw_rate_rad_s`` not None) replaces step 2:
+    the target θr is a ramp on the unwrapped heading,
+    ``θr[k] = θr[k−1] + ω_c·dt`` (``θr`` starts at ``θu`` when rate mode is
+    entered), kept within ``±RATE_TARGET_LEAD_RAD`` of ``θu`` (a blocked robot
+    does not wind up a turn it then spins off); ``e = θr − θu`` and
+    ``ω* = clip(PID(e) + ω_c, ±max_yaw_rate_rad_s)``. The PID's derivative
+    acts on ``θu − Σω_c·dt`` (the heading less the ramp), so the commanded
+    rate is not fought by the derivative term; in heading mode that sum is
+    constant and the derivative is the heading's rate as before.
+
     Missing or non-finite readings never reach the outputs: the estimator
     holds or predicts, a wheel without a speed reading gets its feedforward
     voltage only. A non-finite command is ignored (the previous command
@@ -47,6 +57,9 @@ class HeadingController:
         dt_s: control period, s.
         gains: loop gains.
     """
+
+    RATE_TARGET_LEAD_RAD = 0.5
+    """Rate mode: the ramp target never leads (or lags) the estimate by more, rad."""
 
     def __init__(self, mode: str, params: RobotParams, config: EstimatorConfig,
                  dt_s: float = 1.0 / 140.0, gains: ControllerGains | None = None) -> None:
@@ -92,14 +105,19 @@ class HeadingController:
         self.omega_ref_rad_s = 0.0
         self.heading_error_rad = 0.0
         self.motor_current_a = 0.0
+        self.rate_mode = False
+        self.rate_target_rad = self.heading_unwrapped_rad
+        self._ramp_rad = 0.0  # Σ ω_c·dt over every rate-mode period since the reset
         n = len(self._wheel_integral_v)
         self.last_output = WheelCommand((0.0,) * n, (0.0,) * n)
         for i in range(n):
             self._wheel_integral_v[i] = 0.0
 
     def _accept(self, command: MotionCommand) -> None:
+        rate = command.yaw_rate_rad_s
         if (math.isfinite(command.vx_mps) and math.isfinite(command.vy_mps)
-                and math.isfinite(command.heading_rad)):
+                and math.isfinite(command.heading_rad)
+                and (rate is None or math.isfinite(rate))):
             self.command = command
         else:
             self.rejected_commands += 1
@@ -114,13 +132,18 @@ class HeadingController:
         self.heading_rad = theta
         self.heading_unwrapped_rad = unwrap_step(self.heading_unwrapped_rad, theta)
 
-        target = self.command.heading_rad
-        if self.command.heading_unwrapped or not is_wrapped(target):
-            error = target - self.heading_unwrapped_rad
+        rate = self.command.yaw_rate_rad_s
+        if rate is None:
+            self.rate_mode = False
+            target = self.command.heading_rad
+            if self.command.heading_unwrapped or not is_wrapped(target):
+                error = target - self.heading_unwrapped_rad
+            else:
+                error = wrap(target - theta)
+            self.heading_error_rad = error
+            omega_cmd = self.heading_pid.step(error, self.heading_unwrapped_rad - self._ramp_rad)
         else:
-            error = wrap(target - theta)
-        self.heading_error_rad = error
-        omega_cmd = self.heading_pid.step(error, self.heading_unwrapped_rad)
+            omega_cmd = self._rate_step(rate)
 
         # Slew limits (norm-limited for translation).
         dvx = self.command.vx_mps - self.vx_ref_mps
@@ -151,6 +174,25 @@ class HeadingController:
         est.observe_motor_current(self.motor_current_a)
         self.last_output = WheelCommand(speeds_mps=setpoints, voltages_v=voltages)
         return self.last_output
+
+    def _rate_step(self, rate_rad_s: float) -> float:
+        """Rate mode's heading loop: advance the ramp target, return ω* (rad/s)."""
+        heading_u = self.heading_unwrapped_rad
+        if not self.rate_mode:
+            self.rate_mode = True
+            self.rate_target_rad = heading_u
+        step = rate_rad_s * self.dt_s
+        # θr[k] = θr[k−1] + ω_c·dt, within ±lead of θu
+        lead = self.RATE_TARGET_LEAD_RAD
+        target = min(heading_u + lead, max(heading_u - lead, self.rate_target_rad + step))
+        self.rate_target_rad = target
+        self._ramp_rad += step
+        error = target - heading_u
+        self.heading_error_rad = error
+        # ω* = PID(e) + ω_c, derivative on θu − Σω_c·dt
+        omega = self.heading_pid.step(error, heading_u - self._ramp_rad) + rate_rad_s
+        limit = self.params.max_yaw_rate_rad_s
+        return min(limit, max(-limit, omega))
 
     def _wheel_loops(self, setpoints: tuple[float, ...],
                      measured: tuple[float, ...] | None) -> tuple[float, ...]:

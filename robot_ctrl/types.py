@@ -65,12 +65,24 @@ class MotionCommand:
             controller's unwrapped heading whatever its value (the unwrapped
             heading starts at the reset heading and counts whole turns), for
             scripted turns that must go a given way even near ±180°.
+        yaw_rate_rad_s: None (heading mode, the default) or a yaw rate,
+            rad/s counter-clockwise (rate mode, what a simulator's or a
+            team's "angular velocity" command asks). In rate mode the
+            controller's unwrapped heading target advances by
+            ``yaw_rate_rad_s · dt`` every control period — from the present
+            unwrapped estimate when rate mode is entered, continuing from the
+            previous target while it lasts — and the rate is fed forward into
+            the yaw-rate reference; ``heading_rad`` and ``heading_unwrapped``
+            are then ignored. The heading loop still closes on the robot's
+            own estimate, so estimator drift and wheel slip act as in heading
+            mode.
     """
 
     vx_mps: float
     vy_mps: float
     heading_rad: float
     heading_unwrapped: bool = False
+    yaw_rate_rad_s: float | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -144,6 +144,10 @@ class SensorSuite:
 class _Robot:
     """One simulated robot's parts (internal)."""
 
+    present = True
+    """False while taken off the field (:meth:`World.set_robot_present`); a class
+    default so that snapshots from before the attribute existed load unchanged."""
+
     def __init__(self, team: str, robot_id: int, index: int, body: pymunk.Body,
                  shape: pymunk.Shape, spec: SimRobotSpec, build: RobotBuild,
                  config: ControllerConfig, mode: str, control_period_s: float,
@@ -386,7 +390,8 @@ class World:
         if not self.field.contains(x_m, y_m, margin_m=radius):
             raise ValueError(f"x_m, y_m: ball at ({x_m}, {y_m}) is not inside the walls")
         for other in self._robots:
-            if other.shape.point_query((float(x_m), float(y_m))).distance < radius:
+            if (other.present
+                    and other.shape.point_query((float(x_m), float(y_m))).distance < radius):
                 raise ValueError(f"x_m, y_m: ball overlaps {other.name}")
 
     def place_ball(self, x_m: float, y_m: float, vx_mps: float = 0.0,
@@ -465,13 +470,16 @@ class World:
         robot = self._robot(team, robot_id)
         if not isinstance(command, MotionCommand):
             raise ValueError(f"command: must be a MotionCommand, got {type(command).__name__}")
+        values = (command.vx_mps, command.vy_mps, command.heading_rad)
+        if command.yaw_rate_rad_s is not None:
+            values += (command.yaw_rate_rad_s,)
         if not all(not isinstance(v, bool) and isinstance(v, numbers.Real) and math.isfinite(v)
-                   for v in (command.vx_mps, command.vy_mps, command.heading_rad)):
+                   for v in values):
             raise ValueError(f"command: must be finite, got {command}")
-        robot.radio.command = command
-        if robot.firmware_slot >= 0:
+        if robot.firmware_slot >= 0:  # before anything changes: it refuses rate commands
             batch = self._firmware[robot.firmware_precision]
             batch.set_command(robot.firmware_slot, command)
+        robot.radio.command = command
 
     def set_radio_lost(self, team: str, robot_id: int, lost: bool) -> None:
         """Cut (or restore) a robot's radio; its watchdog then stops it."""
@@ -520,6 +528,66 @@ class World:
     def dribble(self, team: str, robot_id: int, on: bool) -> None:
         """Switch the dribbler: while on, a ball at the front is held there."""
         self._robot(team, robot_id).dribbler_on = bool(on)
+
+    def teleport_robot(self, team: str, robot_id: int, x_m: float, y_m: float,
+                       theta_rad: float, vx_mps: float = 0.0, vy_mps: float = 0.0,
+                       omega_rad_s: float = 0.0) -> None:
+        """Put a robot at (x_m, y_m) facing ``theta_rad`` with the world-frame velocity
+        (vx_mps, vy_mps, omega_rad_s) — a simulator's teleport, not physics.
+
+        The robot is picked up and set down: its wheels stop turning (the traction
+        solver matches them to a non-zero velocity within a few ticks, with slip), its
+        gyro sees no turn, and its controller is reset to the new heading (as a robot
+        re-initialised where it is put down; the reset holds position and heading until
+        it is commanded). Raises ValueError for a number that is not finite or a spot
+        outside the walls; overlapping a body is allowed (the contact solver separates
+        them).
+        """
+        robot = self._robot(team, robot_id)
+        for name, value in (("x_m", x_m), ("y_m", y_m), ("theta_rad", theta_rad),
+                            ("vx_mps", vx_mps), ("vy_mps", vy_mps),
+                            ("omega_rad_s", omega_rad_s)):
+            _finite_number(name, value)
+        if not self.field.contains(x_m, y_m, margin_m=robot.spec.chassis.radius_m):
+            raise ValueError(f"x_m, y_m: robot at ({x_m}, {y_m}) is not inside the walls")
+        theta = wrap(float(theta_rad))
+        body = robot.body
+        body.position = (float(x_m), float(y_m))
+        body.angle = theta
+        body.velocity = (float(vx_mps), float(vy_mps))
+        body.angular_velocity = float(omega_rad_s)
+        self.space.reindex_shapes_for_body(body)
+        if self._started:
+            i = robot.index
+            self._angle[i] = theta
+            self._angle_prev[i] = theta
+            self._bodyv[i] = (vx_mps, vy_mps, omega_rad_s)
+            self._wheel[i, :, 0] = 0.0
+        robot.controller.reset(theta)
+
+    def set_robot_present(self, team: str, robot_id: int, present: bool) -> None:
+        """Take a robot off the field (``present=False``) or put it back.
+
+        An absent robot keeps its place in the world (its controller keeps running,
+        its sensors keep being sampled) but collides with nothing — no ball, robot or
+        wall — and its kicker and dribbler are switched off; :meth:`robot_present`
+        tells which robots are on the field (a camera should not see the others).
+        Put it back with :meth:`teleport_robot` to where it should reappear.
+        """
+        robot = self._robot(team, robot_id)
+        present = bool(present)
+        if present == robot.present:
+            return
+        robot.present = present
+        robot.shape.filter = (pymunk.ShapeFilter() if present
+                              else pymunk.ShapeFilter(categories=0, mask=0))
+        if not present:
+            robot.kick_speed_mps = 0.0
+            robot.dribbler_on = False
+
+    def robot_present(self, team: str, robot_id: int) -> bool:
+        """Whether the robot is on the field (see :meth:`set_robot_present`)."""
+        return self._robot(team, robot_id).present
 
     # --------------------------------------------------------------- queries
 

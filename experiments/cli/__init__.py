@@ -9,11 +9,13 @@ thin and call library functions:
 * :mod:`.calibrate` — ``calibrate-kinematics``
 * :mod:`.measure` — ``measure``
 * :mod:`.match` — ``match``, ``tournament``, ``bench match``
-* :mod:`.vision` — ``vision calibrate|detect|track|evaluate``
+* :mod:`.vision` — ``vision calibrate|detect|track|serve|evaluate``
 * :mod:`.config` — ``config dump|check``
 * :mod:`.firmware` — ``firmware config`` (the C controller's constants)
 * :mod:`.fuzz` — ``fuzz TARGET --seconds N`` (fuzzing every reader of outside data)
 * :mod:`.log` — ``log info|play`` (SSL log files: summarize, publish at the recorded pace)
+* :mod:`.team` — ``team`` (our team AI as a network client: SSL vision + referee in,
+  RobotControl out)
 
 Exit codes: 0 success, 2 bad input or output (one line on stderr,
 ``smallsize CMD: --flag: reason``; usage errors too), 130 interrupted (Ctrl-C or
@@ -43,6 +45,7 @@ from experiments.cli import (
     measure,
     reproduce,
     sim,
+    team,
     vision,
 )
 from experiments.cli.common import Parser
@@ -69,6 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     firmware.register(sub)
     fuzz.register(sub)
     log.register(sub)
+    team.register(sub)
     return parser
 
 

@@ -116,6 +116,24 @@ def _cmd_bench_firmware(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_net(args: argparse.Namespace) -> int:
+    from experiments.net_bench import bench_net
+
+    report = bench_net().as_json()
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    sim = report["simulator"]
+    print("sim serve on loopback, Division B 6 v 6")
+    print(f"  detection packets (12 robots + ball): {sim['detection_packets_per_s']:9.0f} /s")
+    print(f"  RobotControl datagrams (6 robots):    {sim['commands_per_s']:9.0f} /s "
+          f"({sim['robot_commands_per_s']:.0f} robot commands /s)")
+    print(f"  --max-speed: {sim['rtf_serve_max_speed']:.1f}x real time, with the referee "
+          f"{sim['rtf_serve_max_speed_referee']:.1f}x; reference: the World alone "
+          f"{sim['reference']['rtf_world_alone']:.1f}x")
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     """Add ``bench`` to the ``smallsize`` subcommands; returns its group (other modules
     add their targets to it)."""
@@ -140,4 +158,8 @@ def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
                     help="simulated seconds of stimulus per mode (default 60)")
     fw.add_argument("--seed", type=int, default=1, help="stimulus seed (default 1)")
     fw.set_defaults(func=_cmd_bench_firmware)
+    net = bench_sub.add_parser("net", help="what sim serve sustains on loopback: detection "
+                               "packets/s, commands/s, real-time factor at --max-speed")
+    net.add_argument("--json", action="store_true", help="print JSON")
+    net.set_defaults(func=_cmd_bench_net)
     return bench_sub

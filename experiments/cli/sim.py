@@ -130,12 +130,102 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _address(text: str) -> object:
+    from sslproto.udp import AddressError, parse_address
+
+    try:
+        return parse_address(text)
+    except AddressError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _cmd_sim_serve(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from experiments.outputs import OutputError, check_file
+    from experiments.serve import ServeOptions, run_cli
+
+    if args.duration is not None:
+        message = check_duration(args.duration, "--duration", args.allow_long)
+        if message:
+            return fail("sim serve", message)
+    ports = {"--control-port": args.control_port, "--blue-port": args.blue_port,
+             "--yellow-port": args.yellow_port}
+    if len(set(ports.values())) < 3:
+        return fail("sim serve", "--control-port, --blue-port and --yellow-port must differ, "
+                                 f"got {', '.join(f'{k} {v}' for k, v in ports.items())}")
+    record = None
+    if args.record is not None:
+        try:
+            record = check_file(args.record, option="--record", force=args.force)
+        except OutputError as exc:
+            return fail("sim serve", exc)
+    options = ServeOptions(
+        division=args.division, seed=args.seed,
+        speed=None if args.max_speed else args.speed, vision=args.vision_address,
+        control_port=args.control_port, blue_port=args.blue_port,
+        yellow_port=args.yellow_port, referee=args.referee,
+        referee_address=args.referee_address, record=Path(record) if record else None,
+        duration_s=args.duration, multicast_interface=args.multicast_interface,
+        ttl=args.ttl, listen_host=args.listen)
+    return run_cli(options)
+
+
+def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
+    """Add ``serve`` (the SSL simulation protocol) to the ``smallsize sim`` subcommands."""
+    from experiments.cli.common import bounded_int
+
+    port = bounded_int(1, 65535)
+    serve = sim_sub.add_parser(
+        "serve", help="run the simulator as an SSL simulator: simulation protocol, vision "
+                      "and referee over UDP (docs/protocols.md)")
+    serve.add_argument("--division", choices=["B", "A"], default="B",
+                       help="B: 9 × 6 m, 6 robots a team (default); A: 12 × 9 m, 11")
+    serve.add_argument("--seed", type=seed, default=0, help="seed (default 0)")
+    pace = serve.add_mutually_exclusive_group()
+    pace.add_argument("--speed", type=positive_float, default=1.0,
+                      help="simulated seconds per wall second (default 1)")
+    pace.add_argument("--max-speed", action="store_true", help="as fast as possible")
+    serve.add_argument("--vision-address", type=_address, default="224.5.23.2:10020",
+                       help="where detections and geometry go (default 224.5.23.2:10020; "
+                            "a unicast 127.0.0.1:PORT works too)")
+    serve.add_argument("--control-port", type=port, default=10300,
+                       help="SimulatorCommand port (default 10300)")
+    serve.add_argument("--blue-port", type=port, default=10301,
+                       help="blue RobotControl port (default 10301)")
+    serve.add_argument("--yellow-port", type=port, default=10302,
+                       help="yellow RobotControl port (default 10302)")
+    serve.add_argument("--listen", default="127.0.0.1", metavar="HOST",
+                       help="address the three ports are bound to (default 127.0.0.1: this "
+                            "host only; 0.0.0.0 for teams on other machines)")
+    serve.add_argument("--referee", action=argparse.BooleanOptionalAction, default=True,
+                       help="run our automatic referee and publish Referee messages "
+                            "(default: on)")
+    serve.add_argument("--referee-address", type=_address, default="224.5.23.1:10003",
+                       help="where the referee messages go (default 224.5.23.1:10003)")
+    serve.add_argument("--record", metavar="FILE.log",
+                       help="write every published packet to this SSL log file (.log.gz: "
+                            "compressed); kept when interrupted")
+    add_force(serve)
+    serve.add_argument("--duration", type=positive_float, default=None, metavar="S",
+                       help="stop after S simulated seconds (default: run until Ctrl-C)")
+    add_allow_long(serve, "--duration")
+    serve.add_argument("--multicast-interface", default="127.0.0.1", metavar="IP",
+                       help="interface multicast leaves through (default 127.0.0.1)")
+    serve.add_argument("--ttl", type=bounded_int(0, 255), default=0,
+                       help="multicast time-to-live (default 0: this host only; 1: the "
+                            "local network)")
+    serve.set_defaults(func=_cmd_sim_serve)
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``sim`` (``config``, ``turn``, ``render``) to the ``smallsize`` subcommands."""
+    """Add ``sim`` (``config``, ``turn``, ``render``, ``serve``) to the ``smallsize``
+    subcommands."""
 
     simp = sub.add_parser("sim", help="simulator scenarios")
     sim_sub = simp.add_subparsers(dest="sim_command", metavar="SCENARIO")
     _register_sim_config(sim_sub)
+    _register_sim_serve(sim_sub)
     turn = sim_sub.add_parser("turn", help="rotate in place and report the heading error "
                               "per estimator (the paper's Table 1, from simulator truth)")
     turn.add_argument("--angles", type=angle_deg, nargs="+", default=[90, 180, 270, 360],

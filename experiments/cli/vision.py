@@ -1,4 +1,4 @@
-"""The ``smallsize vision`` command group: calibrate, detect, track, evaluate.
+"""The ``smallsize vision`` command group: calibrate, detect, track, serve, evaluate.
 
 ``register(subparsers)`` adds the group to the top-level parser; every
 subcommand sets ``func(args) -> exit status``. Bad input (a missing or
@@ -27,6 +27,7 @@ import numpy as np
 from experiments.cli.common import (
     MAX_BOARD_CORNERS,
     add_force,
+    bounded_int,
     finite_float,
     nonneg_float,
     positive_float,
@@ -376,6 +377,121 @@ def _cmd_track(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# ---------------------------------------------------------------------- serve
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    """Publish the pipeline's detections (and geometry, tracked frames) as the league's
+    packets; exit 0 at the end of the source, 130 on Ctrl-C (the recording kept)."""
+    from experiments.outputs import check_file
+    from sslproto.logfile import LogWriter
+    from vision.serve import ServeConfig, VisionServer, latency_summary, open_source
+
+    calibration = CameraCalibration.load(_existing_file(args.calib))
+    profile = ColorProfile.load(_existing_file(args.colors)) if args.colors else None
+    if args.record:
+        check_file(args.record, option="--record", inputs=(args.source, args.calib,
+                                                           args.colors), force=args.force)
+    source = open_source(args.source, args.as_fast_as_possible)
+    config = ServeConfig(camera_id=args.camera_id, vision_address=args.vision_address,
+                         tracked=args.tracked, tracker_address=args.tracker_address,
+                         as_fast_as_possible=args.as_fast_as_possible,
+                         max_frames=args.max_frames, interface=args.multicast_interface,
+                         ttl=args.ttl, robot_height_m=args.robot_height)
+    from vision.calibration import FIELD_NAMES
+    from vision.pipeline import VisionPipeline  # after the input checks: the heavy part
+
+    field = FIELD_NAMES[args.field]() if args.field else None
+    pipeline = VisionPipeline(calibration, profile, robot_height_m=args.robot_height,
+                              **({} if field is None else {"field": field}))
+    server = VisionServer(source, calibration, config, pipeline=pipeline, field=field)
+    recorder = LogWriter(args.record, overwrite=True) if args.record else None
+    server.recorder = recorder
+    where = f"{args.vision_address}" + (f", tracker {args.tracker_address}" if args.tracked
+                                        else "")
+    print(f"serving {source.name} ({source.size[0]}×{source.size[1]}, {source.fps:g} fps"
+          f"{', as fast as possible' if args.as_fast_as_possible else ''}) as camera "
+          f"{args.camera_id} on {where}", flush=True)
+    try:
+        stats = server.run()
+    except KeyboardInterrupt:
+        kept = recorder.close() if recorder is not None else None
+        print(f"smallsize vision serve: interrupted after {server.stats.frames} frames; "
+              f"{f'kept {kept}' if kept is not None else 'nothing written'}",
+              file=sys.stderr)
+        return 130
+    except BaseException:
+        if recorder is not None:
+            recorder.abort()
+        raise
+    summary = latency_summary(stats.timings)
+    latency = (f"; t_sent − t_capture median {summary['latency_median_ms']:.2f} ms, "
+               f"p99 {summary['latency_p99_ms']:.2f} ms (pipeline median "
+               f"{summary['pipeline_median_ms']:.2f} ms)" if stats.timings else "")
+    print(f"{stats.frames} frames: {stats.detection_packets} detection, "
+          f"{stats.geometry_packets} geometry, {stats.tracker_packets} tracker packets; "
+          f"{stats.send_errors} send errors{latency}")
+    if recorder is not None:
+        print(f"wrote {recorder.close()}")
+    return EXIT_OK
+
+
+def add_serve_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``serve`` on the ``vision`` subparsers."""
+    from experiments.cli.team import address_arg, interface_arg, ttl_arg
+    from sslproto.defaults import TRACKER, VISION
+
+    serve = subparsers.add_parser(
+        "serve", help="publish detections as SSL-Vision packets (UDP multicast or unicast)",
+        description="Run the vision pipeline over a video file or a camera and publish "
+                    "SSL_WrapperPacket detection frames (mm, rad; t_capture from the "
+                    "frame, t_sent at send), a geometry packet from the calibration and "
+                    "the field at start and every 3 s, and with --tracked the tracker's "
+                    "TrackerWrapperPackets (m, m/s). Multicast stays on this host unless "
+                    "--multicast-interface and --ttl say otherwise.")
+    serve.add_argument("source", metavar="SOURCE",
+                       help="video file (played at its frame rate) or camera index (0, 1, "
+                            "...: an OpenCV capture device)")
+    serve.add_argument("--calib", required=True, metavar="CALIB.yaml",
+                       help="camera calibration (OpenCV YAML; its image size is the source's)")
+    serve.add_argument("--camera-id", type=bounded_int(0, 255), default=0, metavar="N",
+                       help="camera id in the packets (default 0)")
+    serve.add_argument("--vision-address", type=address_arg, default=VISION,
+                       metavar="HOST:PORT",
+                       help=f"where detection and geometry packets go (default {VISION}; "
+                            "a unicast 127.0.0.1:PORT works too)")
+    serve.add_argument("--tracked", action="store_true",
+                       help="also publish the tracker's TrackerWrapperPackets")
+    serve.add_argument("--tracker-address", type=address_arg, default=TRACKER,
+                       metavar="HOST:PORT", help=f"where tracked frames go (default {TRACKER})")
+    serve.add_argument("--as-fast-as-possible", action="store_true",
+                       help="process a video as fast as it decodes, not at its frame rate")
+    serve.add_argument("--max-frames", type=bounded_int(1, 10**9), default=None, metavar="N",
+                       help="stop after N frames")
+    serve.add_argument("--multicast-interface", type=interface_arg, default="127.0.0.1",
+                       metavar="IPV4",
+                       help="interface multicast leaves through (default 127.0.0.1: this "
+                            "host only)")
+    serve.add_argument("--ttl", type=ttl_arg, default=0,
+                       help="multicast time-to-live (default 0: this host; 1: the field "
+                            "network)")
+    serve.add_argument("--record", metavar="FILE.log",
+                       help="also write every sent packet to an SSL log file (.log or "
+                            ".log.gz; an existing file is kept unless --force)")
+    add_force(serve)
+    serve.add_argument("--colors", default=None, metavar="PROFILE.yaml",
+                       help="colour profile YAML (default: calibrated automatically from "
+                            "the first frame)")
+    serve.add_argument("--robot-height", type=nonneg_float, default=0.14, metavar="M",
+                       help="height of the marker plane above the floor, m (default 0.14)")
+    serve.add_argument("--field", choices=("lab", "division_a", "division_b"), default=None,
+                       help="the field of the geometry packet (and of the off-field check) "
+                            "when the calibration's 'field' key names none (default: the "
+                            "pipeline's, Division A)")
+    serve.set_defaults(func=_guarded(_cmd_serve))
+    return serve
+
+
 # ------------------------------------------------------------------- evaluate
 
 
@@ -394,9 +510,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Add ``vision`` (calibrate, detect, track, evaluate) to a parser's subcommands."""
+    """Add ``vision`` (calibrate, detect, track, serve, evaluate) to a parser's subcommands."""
     vision = subparsers.add_parser(
-        "vision", help="overhead-camera vision: calibrate, detect, track, evaluate",
+        "vision", help="overhead-camera vision: calibrate, detect, track, serve, evaluate",
         description="Overhead-camera vision: camera calibration, SSL pattern detection, "
                     "robot tracking and evaluation against ground truth.")
     vision_subparsers = vision.add_subparsers(dest="vision_command", metavar="COMMAND")
@@ -468,6 +584,8 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                        help="drop a robot after this long without a measurement, s "
                             "(default 0.5)")
     track.set_defaults(func=_guarded(_cmd_track))
+
+    add_serve_parser(vision_subparsers)
 
     ev = vision_subparsers.add_parser(
         "evaluate", help="compare a poses CSV with ground truth",

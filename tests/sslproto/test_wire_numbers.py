@@ -331,7 +331,7 @@ def test_robot_control_numbers_and_wire_types():
     w.front_right, w.back_right, w.back_left, w.front_left = 1.0, 2.0, 3.0, 4.0
     glob = control.robot_commands.add(id=4)
     g = glob.move_command.global_velocity
-    g.x, g.y, g.angular = 1.0, 2.0, 3.0
+    g.vel_x, g.vel_y, g.vel_angular = 1.0, 2.0, 3.0
     raw = decode_raw(control.SerializeToString())
     assert kinds(raw) == ROBOT_CONTROL
     commands = [f.fields for f in raw]
