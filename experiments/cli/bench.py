@@ -118,8 +118,10 @@ def _cmd_bench_firmware(args: argparse.Namespace) -> int:
 
 def _cmd_bench_net(args: argparse.Namespace) -> int:
     from experiments.net_bench import bench_net
+    from experiments.vision_net_bench import bench_vision_serve
 
     report = bench_net().as_json()
+    report["vision"] = bench_vision_serve(frames=120, robots=12, tracked=True, seed=0)
     if args.json:
         print(json.dumps(report))
         return 0
@@ -131,6 +133,12 @@ def _cmd_bench_net(args: argparse.Namespace) -> int:
     print(f"  --max-speed: {sim['rtf_serve_max_speed']:.1f}x real time, with the referee "
           f"{sim['rtf_serve_max_speed_referee']:.1f}x; reference: the World alone "
           f"{sim['reference']['rtf_world_alone']:.1f}x")
+    vis = report["vision"]
+    print(f"vision serve, {vis['robots']} robots, tracked, lab camera 780 x 580, unicast")
+    print(f"  t_sent - t_capture: median {vis['latency_median_ms']:.2f} ms, p99 "
+          f"{vis['latency_p99_ms']:.2f} ms; beyond the pipeline's own time: median "
+          f"{vis['beyond_pipeline_median_ms']:.3f} ms, p99 {vis['beyond_pipeline_p99_ms']:.3f} ms"
+          f" (target <= 2 ms); reference: the pipeline alone {vis['pipeline_median_ms']:.2f} ms")
     return 0
 
 
