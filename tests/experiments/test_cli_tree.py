@@ -38,6 +38,10 @@ LEAVES = [
     ["bench", "firmware"],
     ["log", "info", "match.log"],
     ["log", "play", "match.log"],
+    ["sim", "serve"],
+    ["vision", "serve", "v.avi", "--calib", "c.yaml"],
+    ["team", "--color", "blue"],
+    ["bench", "net"],
 ]
 
 
