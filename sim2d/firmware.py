@@ -189,26 +189,16 @@ def set_sample_row(samples: Any, row: int, sample: SensorSample, wheel_count: in
     samples["compass_rad"][row] = 0.0 if c is None else c
 
 
-RATE_COMMAND_REFUSAL = "rate commands are not in the C controller yet"
-"""Why a :class:`MotionCommand` with ``yaw_rate_rad_s`` is refused by the firmware path."""
-
-
-def refuse_rate_command(command: MotionCommand) -> None:
-    """ValueError for a rate command (``yaw_rate_rad_s`` set): ``robot_ctrl/c`` has no
-    rate mode yet, and silently holding the heading instead would be a different robot."""
-    if getattr(command, "yaw_rate_rad_s", None) is not None:
-        raise ValueError(f"command: {RATE_COMMAND_REFUSAL} (yaw_rate_rad_s="
-                         f"{command.yaw_rate_rad_s!r}); use the Python controller")
-
-
 def set_command(c_command: Any, command: MotionCommand) -> None:
-    """Copy a :class:`MotionCommand` into an ``rc_command`` (a rate command raises
-    ValueError: :func:`refuse_rate_command`)."""
-    refuse_rate_command(command)
+    """Copy a :class:`MotionCommand` into an ``rc_command`` (rate mode when
+    ``yaw_rate_rad_s`` is set)."""
     c_command.vx_mps = command.vx_mps
     c_command.vy_mps = command.vy_mps
     c_command.heading_rad = command.heading_rad
     c_command.heading_unwrapped = 1 if command.heading_unwrapped else 0
+    rate = command.yaw_rate_rad_s
+    c_command.has_yaw_rate = 0 if rate is None else 1
+    c_command.yaw_rate_rad_s = 0.0 if rate is None else rate
 
 
 class FirmwareController:
@@ -368,7 +358,8 @@ class FirmwareController:
         """The command being followed (the last accepted one)."""
         c = self._state.command
         return MotionCommand(float(c.vx_mps), float(c.vy_mps), float(c.heading_rad),
-                             heading_unwrapped=bool(c.heading_unwrapped))
+                             heading_unwrapped=bool(c.heading_unwrapped),
+                             yaw_rate_rad_s=float(c.yaw_rate_rad_s) if c.has_yaw_rate else None)
 
     @property
     def estimator(self) -> FirmwareController:
@@ -507,14 +498,8 @@ class FirmwareBatch:
 
     def set_command(self, index: int, command: MotionCommand) -> None:
         """Write robot ``index``'s command row and mark it :attr:`commanded` (a team AI
-        that re-sends its command every period, as ``sim2d.hardware.SimRadio``); a rate
-        command raises ValueError (:func:`refuse_rate_command`)."""
-        refuse_rate_command(command)
-        c = self._commands[index]
-        c.vx_mps = command.vx_mps
-        c.vy_mps = command.vy_mps
-        c.heading_rad = command.heading_rad
-        c.heading_unwrapped = 1 if command.heading_unwrapped else 0
+        that re-sends its command every period, as ``sim2d.hardware.SimRadio``)."""
+        set_command(self._commands[index], command)
         self.commanded[index] = 1
 
     def state_pointer(self, index: int) -> Any:
@@ -600,7 +585,6 @@ class FirmwareBatch:
 
 __all__ = [
     "PRECISIONS",
-    "RATE_COMMAND_REFUSAL",
     "FirmwareBatch",
     "FirmwareController",
     "FirmwareLibrary",
@@ -609,7 +593,6 @@ __all__ = [
     "command_timeout_periods",
     "fill_params",
     "find_compiler",
-    "refuse_rate_command",
     "set_command",
     "set_sample",
     "set_sample_row",

@@ -476,7 +476,7 @@ class World:
         if not all(not isinstance(v, bool) and isinstance(v, numbers.Real) and math.isfinite(v)
                    for v in values):
             raise ValueError(f"command: must be finite, got {command}")
-        if robot.firmware_slot >= 0:  # before anything changes: it refuses rate commands
+        if robot.firmware_slot >= 0:
             batch = self._firmware[robot.firmware_precision]
             batch.set_command(robot.firmware_slot, command)
         robot.radio.command = command

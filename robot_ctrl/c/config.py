@@ -103,6 +103,7 @@ def firmware_constants(config: ControllerConfig | None = None,
             "output_limit": pid.output_limit,
             "integral_limit": pid.integral_limit,
             "integral_band": pid.integral_band,
+            "rate_lead_rad": c.RATE_TARGET_LEAD_RAD,
         },
         "drive": {
             "dv_max": c._dv_max,

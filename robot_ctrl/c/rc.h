@@ -115,6 +115,7 @@ typedef struct rc_pid_params {
     rc_real output_limit;          /* max yaw rate, rad/s */
     rc_real integral_limit;
     rc_real integral_band;
+    rc_real rate_lead_rad;         /* rate mode: the ramp target stays within this of theta_u */
 } rc_pid_params;
 
 /* Slew limits, wheel scaling and the motor speed loops (robot_ctrl/controller.py). */
@@ -156,12 +157,16 @@ typedef struct rc_sample {
     uint8_t has_compass;
 } rc_sample;
 
-/* What the team AI asks (robot_ctrl.types.MotionCommand). */
+/* What the team AI asks (robot_ctrl.types.MotionCommand). has_yaw_rate = 1 is rate
+ * mode: the heading target advances by yaw_rate_rad_s dt every period (heading_rad is
+ * then ignored), what a simulator's or a team's "angular velocity" asks. */
 typedef struct rc_command {
     rc_real vx_mps;
     rc_real vy_mps;
     rc_real heading_rad;
+    rc_real yaw_rate_rad_s;
     uint8_t heading_unwrapped;
+    uint8_t has_yaw_rate;
 } rc_command;
 
 /* What goes to the motor drivers (robot_ctrl.types.WheelCommand) and the heading. */
@@ -217,6 +222,12 @@ typedef struct rc_state {
     rc_real motor_current_a;
     rc_command command;
     rc_pid_state pid;
+    /* rate mode: the ramp target (float32: less 2 pi heading_turns, like theta_u) and
+     * the sum of every rate-mode omega_c dt since the reset (float32: kept in [-pi, pi],
+     * the PID's previous measurement moved with it) */
+    uint8_t rate_mode;
+    rc_real rate_target_rad;
+    rc_real ramp_rad;
     rc_real wheel_integral_v[RC_MAX_WHEELS];
 } rc_state;
 

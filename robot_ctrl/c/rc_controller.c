@@ -4,7 +4,9 @@
  *  1. the estimator turns the sample into theta; theta_u += wrap(theta - theta_u);
  *  2. e = wrap(target - theta) for targets in [-pi, pi), e = target - theta_u beyond
  *     (or when the command says the target is unwrapped);
- *  3. heading PID: e -> omega*, within the max yaw rate;
+ *  3. heading PID: e -> omega*, within the max yaw rate; in rate mode (a command with
+ *     has_yaw_rate) steps 2-3 are rate_step: a ramp target theta_r += omega_c dt within
+ *     +-lead of theta_u, e = theta_r - theta_u, omega* = PID(e) + omega_c;
  *  4. slew limits: translation by norm (max_accel dt), omega* by max_yaw_accel dt;
  *  5. eq. 1 wheel setpoints, all scaled together when one exceeds the wheel limit;
  *  6. per wheel  V = f kv m* + kp (m* - m) + ki int(m* - m) dt, clamped to the supply
@@ -49,10 +51,50 @@ static void unwrap_turns(rc_state *s, const rc_params *p, float theta)
     if (dn != 0) {
         s->heading_turns += dn;
         s->pid.previous = minus_turns(s->pid.previous, dn); /* the same theta_u, new n */
+        s->rate_target_rad = minus_turns(s->rate_target_rad, dn);
     }
     s->heading_unwrapped_rad = theta;
 }
+
+/* The ramp sum in [-pi, pi]: taking a turn off it adds one to the PID's measurement
+ * (theta_u - ramp), so its previous measurement moves alike (the derivative sees only
+ * differences). */
+static void reduce_ramp(rc_state *s, const rc_params *p)
+{
+    if (s->ramp_rad > p->pi) {
+        s->ramp_rad = minus_turns(s->ramp_rad, 1);
+        s->pid.previous = minus_turns(s->pid.previous, -1);
+    } else if (s->ramp_rad < -p->pi) {
+        s->ramp_rad = minus_turns(s->ramp_rad, -1);
+        s->pid.previous = minus_turns(s->pid.previous, 1);
+    }
+}
 #endif
+
+/* Rate mode (HeadingController._rate_step): theta_r += omega_c dt within +-lead of
+ * theta_u (from theta_u when the mode is entered), e = theta_r - theta_u,
+ * omega* = clip(PID(e, theta_u - ramp) + omega_c, +-max yaw rate). */
+static rc_real rate_step(rc_state *s, const rc_params *p, rc_real rate)
+{
+    rc_real heading_u = s->heading_unwrapped_rad, step, lead, target, error, omega, lim;
+    if (!s->rate_mode) {
+        s->rate_mode = 1;
+        s->rate_target_rad = heading_u;
+    }
+    step = rate * p->pid.dt_s;
+    lead = p->pid.rate_lead_rad;
+    target = rc_min(heading_u + lead, rc_max(heading_u - lead, s->rate_target_rad + step));
+    s->rate_target_rad = target;
+    s->ramp_rad += step;
+#ifndef RC_DOUBLE
+    reduce_ramp(s, p);
+#endif
+    error = target - heading_u;
+    s->heading_error_rad = error;
+    omega = rc_pid_step(&s->pid, &p->pid, error, heading_u - s->ramp_rad) + rate;
+    lim = p->pid.output_limit;
+    return rc_min(lim, rc_max(-lim, omega));
+}
 
 int rc_init(rc_state *s, const rc_params *p, int32_t mode)
 {
@@ -91,6 +133,9 @@ int rc_reset(rc_state *s, const rc_params *p, rc_real heading_rad)
     s->heading_unwrapped_rad = s->heading_rad;
     s->heading_turns = 0;
     rc_pid_reset(&s->pid, s->heading_unwrapped_rad);
+    s->rate_mode = 0;
+    s->rate_target_rad = s->heading_unwrapped_rad;
+    s->ramp_rad = RC_LIT(0.0);
     s->command.vx_mps = RC_LIT(0.0);
     s->command.vy_mps = RC_LIT(0.0);
     s->command.heading_rad = s->heading_rad;
@@ -165,9 +210,11 @@ void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_comm
     int32_t i, n = p->kin.wheel_count;
 
     if (cmd != 0) {
-        if (isfinite(cmd->vx_mps) && isfinite(cmd->vy_mps) && isfinite(cmd->heading_rad)) {
+        if (isfinite(cmd->vx_mps) && isfinite(cmd->vy_mps) && isfinite(cmd->heading_rad)
+                && (!cmd->has_yaw_rate || isfinite(cmd->yaw_rate_rad_s))) {
             s->command = *cmd;
             s->command.heading_unwrapped = cmd->heading_unwrapped ? 1 : 0;
+            s->command.has_yaw_rate = cmd->has_yaw_rate ? 1 : 0;
         } else {
             s->counters.rejected_commands++;
         }
@@ -190,19 +237,26 @@ void rc_step(rc_state *s, const rc_params *p, const rc_sample *in, const rc_comm
     unwrap_turns(s, p, theta);
 #endif
 
-    /* 2., 3. heading error and PID (float32: heading_unwrapped_rad is r, see above) */
-    target = s->command.heading_rad;
-    if (s->command.heading_unwrapped || !rc_is_wrapped(p, target)) {
-#ifdef RC_DOUBLE
-        error = target - s->heading_unwrapped_rad;
-#else
-        error = minus_turns(target, s->heading_turns) - s->heading_unwrapped_rad;
-#endif
+    /* 2., 3. heading error and PID (float32: heading_unwrapped_rad is r, see above);
+     * the PID measures theta_u - ramp, theta_u itself until rate mode was first used */
+    if (s->command.has_yaw_rate) {
+        omega_cmd = rate_step(s, p, s->command.yaw_rate_rad_s);
     } else {
-        error = rc_wrap(p, target - theta);
+        s->rate_mode = 0;
+        target = s->command.heading_rad;
+        if (s->command.heading_unwrapped || !rc_is_wrapped(p, target)) {
+#ifdef RC_DOUBLE
+            error = target - s->heading_unwrapped_rad;
+#else
+            error = minus_turns(target, s->heading_turns) - s->heading_unwrapped_rad;
+#endif
+        } else {
+            error = rc_wrap(p, target - theta);
+        }
+        s->heading_error_rad = error;
+        omega_cmd = rc_pid_step(&s->pid, &p->pid, error,
+                                s->heading_unwrapped_rad - s->ramp_rad);
     }
-    s->heading_error_rad = error;
-    omega_cmd = rc_pid_step(&s->pid, &p->pid, error, s->heading_unwrapped_rad);
 
     /* 4. slew limits (norm-limited for translation) */
     dvx = s->command.vx_mps - s->vx_ref_mps;

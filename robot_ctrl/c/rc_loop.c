@@ -28,7 +28,7 @@ int rc_loop_init(rc_loop *loop, const rc_params *p, int32_t mode, uint32_t timeo
 void rc_loop_step_data(rc_loop *loop, const rc_params *p, const rc_sample *in,
                        const rc_command *new_command, rc_output *out)
 {
-    rc_command stop;
+    rc_command stop = {0};
     const rc_command *cmd = new_command;
     if (new_command != 0) {
         loop->since_command = 0;
@@ -45,6 +45,7 @@ void rc_loop_step_data(rc_loop *loop, const rc_params *p, const rc_sample *in,
                 stop.vy_mps = RC_LIT(0.0);
                 stop.heading_rad = loop->ctl.heading_rad;
                 stop.heading_unwrapped = 0;
+                stop.has_yaw_rate = 0;
                 cmd = &stop;
                 loop->stopped = 1;
             }
@@ -57,7 +58,7 @@ void rc_loop_step_data(rc_loop *loop, const rc_params *p, const rc_sample *in,
 void rc_loop_step(rc_loop *loop, const rc_params *p, const rc_hal *hal, rc_output *out)
 {
     rc_sample in;
-    rc_command received;
+    rc_command received = {0};
     int arrived;
     hal->read_sensors(hal->ctx, &in);
     arrived = hal->latest_command(hal->ctx, &received);

@@ -262,22 +262,3 @@ def test_a_flood_is_counted_and_the_pace_kept():
         assert c.frames == 180  # 3 s at 60 Hz: the simulation went on
         assert 2.0 < wall < 10.0
         assert len(recorder.records) == c.frames + c.geometry_packets
-
-
-def test_firmware_path_refuses_rate_commands():
-    """The C controller has no rate mode yet: a rate command is a clear ValueError, and
-    the robot keeps the command it had."""
-    from robot_ctrl import MotionCommand
-    from sim2d import World
-    from sim2d.firmware import RATE_COMMAND_REFUSAL, find_compiler
-    from vision.field import Field
-
-    if find_compiler() is None:
-        pytest.skip("no C compiler for the firmware build")
-    world = World(Field.division_b(), seed=0, log=False)
-    world.add_robot("blue", 0, 0.0, 1.0, 0.0, controller="firmware")
-    world.command("blue", 0, MotionCommand(0.1, 0.0, 0.0))
-    with pytest.raises(ValueError, match=RATE_COMMAND_REFUSAL):
-        world.command("blue", 0, MotionCommand(0.0, 0.0, 0.0, yaw_rate_rad_s=1.0))
-    world.step(6)  # one control period: the command in force is the one before
-    assert world.robot_controller("blue", 0).command.vx_mps == pytest.approx(0.1)

@@ -140,3 +140,49 @@ def test_bad_controller_arguments_are_refused():
     world.add_robot("blue", 0, 0.0, 0.0, 0.0, controller="firmware")
     world.add_robot("blue", 1, 1.0, 0.0, 0.0, controller="python")   # mixed is fine
     world.run_for(0.1)
+
+
+def rate_world(controller: str, precision: str = "double") -> World:
+    """One robot per mode under rate commands (a simulator's angular velocity): ±2 rad/s,
+    back to a heading, a new rate while translating."""
+    world = World(Field.division_b(), seed=6)
+    for i, mode in enumerate(MODES):
+        world.add_robot("blue", i, -2.0 + 2.0 * i, 0.0, 0.3 * i, mode=mode,
+                        controller=controller, firmware_precision=precision)
+    for command, seconds in ((MotionCommand(0.0, 0.0, 0.0, yaw_rate_rad_s=2.0), 2.0),
+                             (MotionCommand(0.0, 0.0, 1.0), 1.5),
+                             (MotionCommand(0.2, 0.3, 0.0, yaw_rate_rad_s=-1.5), 2.0),
+                             (MotionCommand(0.0, 0.0, 0.0, yaw_rate_rad_s=0.0), 1.0),
+                             (MotionCommand(0.0, 0.0, -2.0, heading_unwrapped=True), 3.0)):
+        for i in range(len(MODES)):
+            world.command("blue", i, command)
+        world.run_for(seconds)
+    return world
+
+
+def test_rate_commands_run_on_the_firmware_as_on_the_python_controller():
+    python, firmware = rate_world("python"), rate_world("firmware")
+    for i in range(len(MODES)):
+        a, b = python.robot_log("blue", i), firmware.robot_log("blue", i)
+        for name, value in vars(a).items():
+            if isinstance(value, np.ndarray):
+                assert np.array_equal(value, getattr(b, name), equal_nan=True), (i, name)
+        assert firmware.robot_controller("blue", i).command.yaw_rate_rad_s is None
+    # ... and it turned: 2 rad/s for 2 s (slewed in), about 3.5 rad
+    log = firmware.robot_log("blue", 1)
+    assert log.theta_unwrapped_rad[279] - log.theta_unwrapped_rad[0] == pytest.approx(3.7, abs=0.4)
+
+
+def test_rate_commands_on_the_float32_firmware_follow_the_python_run():
+    """Float32 in the loop under rate commands: at the end of each segment the true
+    heading is within 3 mrad of the Python run (measured ≤ 0.1 mrad for fusion and
+    encoder, ≤ 1.7 mrad for kalman, whose bias estimate drifts apart while rate mode has
+    no heading to return to); mid-turn, at up to 4 rad/s, a period's timing difference
+    shows as more (measured ≤ 7.3 mrad)."""
+    python, firmware = rate_world("python"), rate_world("firmware", "float32")
+    ends = np.cumsum([280, 210, 280, 140, 420]) - 1   # control periods per segment
+    for i in range(len(MODES)):
+        a, b = python.robot_log("blue", i), firmware.robot_log("blue", i)
+        diff = np.abs(a.theta_unwrapped_rad - b.theta_unwrapped_rad)
+        assert diff[ends].max() < 3e-3, (i, diff[ends])
+        assert diff.max() < 0.03, i
