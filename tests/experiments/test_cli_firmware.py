@@ -14,7 +14,7 @@ def test_writes_the_header_the_reference_renders(tmp_path, capsys):
     assert text == render_config_header(None, 1.0 / 140.0, "the default configuration")
     assert "RC_CONFIG_INIT" in text
     assert re.search(r"0x1\.[0-9a-f]+p[-+]?\d+", text)      # exact hex floats
-    assert "54 constants, 4 wheels" in capsys.readouterr().out
+    assert "55 constants, 4 wheels" in capsys.readouterr().out
 
 
 def test_refuses_to_replace_a_header_without_force_and_names_the_flag(tmp_path, capsys):
