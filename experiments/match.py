@@ -102,6 +102,7 @@ class MatchConfig:
         vision: "fast" or "camera" (the camera covers Division B only).
         video: write a top-view mp4 here, or None.
         log: write a JSON-lines frame log here, or None.
+        ssl_log: write an SSL log file here (:mod:`experiments.match_ssl_log`), or None.
         robots_per_team: robots a team (1 … the field's maximum); None for the
             field's ``team_count_max``.
         video_every: encode one frame in this many (2 → 30 fps).
@@ -117,6 +118,7 @@ class MatchConfig:
     log: Path | None = None
     robots_per_team: int | None = None
     video_every: int = 2
+    ssl_log: Path | None = None
 
     def __post_init__(self) -> None:
         if self.division not in DIVISIONS:
@@ -318,6 +320,11 @@ class _Match:
         self.rejected_actions = 0
         title = f"blue: {cfg.blue_mode}   yellow: {cfg.yellow_mode}   seed {cfg.seed}"
         self.log = FrameLog(cfg.log) if cfg.log is not None else None
+        self.ssl_log = None
+        if cfg.ssl_log is not None:
+            from experiments.match_ssl_log import SslLogRecorder
+
+            self.ssl_log = SslLogRecorder(cfg.ssl_log, field_)
         self.video = (MatchVideo(cfg.video, field_, every=cfg.video_every, title=title)
                       if cfg.video is not None else None)
         # Two parts of the world's clock, in this order within a tick: the kick
@@ -357,8 +364,11 @@ class _Match:
             if ref.command == Command.HALT:
                 self._stand_all()
         self._scan_events(world, running)
-        for event in self.referee.drain_events():
+        referee_events = self.referee.drain_events()
+        for event in referee_events:
             self.stats.referee_event(event)
+        if self.ssl_log is not None:
+            self.ssl_log.frame(world.time_s, state, ref, referee_events)
         if running:
             self._proximity_touch(world, state)
         self.stats.frame(running and ref.ball_in_play)
@@ -535,6 +545,11 @@ class _Match:
                 self.log.close()
             if self.video is not None:
                 self.video.close()
+            if self.ssl_log is not None:
+                if sys.exc_info()[0] is None:
+                    self.ssl_log.close()
+                else:
+                    self.ssl_log.abort()
         if not self.done:
             self.end_tick = world.tick
             self.stats.events.append(GameEvent(world.time_s, "match_timeout", detail=(

@@ -5,7 +5,7 @@ Registered into the ``smallsize`` parser by :func:`register` (called from
 
     smallsize match [--division B|A] [--duration S] [--blue MODE] [--yellow MODE]
                     [--seed N] [--vision fast|camera] [--video OUT.mp4]
-                    [--log OUT.jsonl] [--json OUT.json]
+                    [--log OUT.jsonl] [--ssl-log OUT.log] [--json OUT.json]
     smallsize tournament --matches N --blue MODE --yellow MODE [--jobs N]
                     [--duration S] [--seed N] [--json OUT]
     smallsize bench match [--json] [--profile]
@@ -116,7 +116,8 @@ def _cmd_match(args: argparse.Namespace) -> int:
                                 blue_mode=args.blue, yellow_mode=args.yellow, seed=args.seed,
                                 vision=args.vision,
                                 video=Path(args.video) if args.video else None,
-                                log=Path(args.log) if args.log else None)
+                                log=Path(args.log) if args.log else None,
+                                ssl_log=Path(args.ssl_log) if args.ssl_log else None)
     except ValueError as exc:
         return _fail("match", str(exc))
     if args.video and not args.video.lower().endswith(".mp4"):
@@ -127,12 +128,14 @@ def _cmd_match(args: argparse.Namespace) -> int:
         json_tmp = outputs.file(args.json, "--json") if args.json else None
         video_tmp = outputs.file(args.video, "--video") if args.video else None
         log_tmp = outputs.file(args.log, "--log") if args.log else None
+        ssl_tmp = outputs.file(args.ssl_log, "--ssl-log") if args.ssl_log else None
     except OutputError as exc:
         outputs.discard()
         return _fail("match", str(exc))
     with outputs:
         try:
-            result = match.run_match(replace(cfg, video=video_tmp, log=log_tmp),
+            result = match.run_match(replace(cfg, video=video_tmp, log=log_tmp,
+                                             ssl_log=ssl_tmp),
                                      progress=sys.stderr.isatty())
             if json_tmp is not None:
                 json_tmp.write_text(_json_text(result.to_json()), encoding="utf-8")
@@ -149,7 +152,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
               file=sys.stderr)
     if args.json:
         print(f"wrote {args.json}")
-    for what, path in (("video", args.video), ("log", args.log)):
+    for what, path in (("video", args.video), ("log", args.log), ("SSL log", args.ssl_log)):
         if path:
             print(f"wrote {what} {path}")
     return 0
@@ -273,6 +276,9 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
                             "frames through the vision pipeline (Division B only, slow)")
     match.add_argument("--video", metavar="OUT.mp4", help="write a top-view video")
     match.add_argument("--log", metavar="OUT.jsonl", help="write one JSON line per frame")
+    match.add_argument("--ssl-log", metavar="OUT.log",
+                       help="write the match as an SSL log file (.log or .log.gz): the "
+                            "detections the teams saw and the referee's messages")
     match.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
     add_force(match)
     match.set_defaults(func=_cmd_match)
