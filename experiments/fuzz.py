@@ -14,7 +14,10 @@ imported here, so that the command line sees the target):
 * ``controller-toml`` — :func:`robot_ctrl.config_file.config_from_toml`; ``sim-toml`` —
   :func:`sim2d.config.sim_config_from_toml`: the default file with values replaced,
   lines dropped or repeated, and byte mutations. Allowed: ``ValueError`` (their
-  documented error).
+  documented error);
+* what arrives over the network or in league files (:mod:`experiments.fuzz_net`):
+  ``sim-packets`` (``sim serve``'s datagram handler), ``ssl-log`` (the SSL log reader),
+  ``referee-message`` (the team client's reading of the game controller).
 
 :func:`run_target` runs one target for a time or a number of inputs (batches of
 Hypothesis examples from seeds derived from one seed, so a run is repeatable),
@@ -317,3 +320,13 @@ register(FuzzTarget("controller-toml", "robot controller TOML (robot_ctrl config
 register(FuzzTarget("sim-toml", "simulator TOML (sim2d sim_config_from_toml)",
                     lambda: toml_text(_sim_toml()), _check_sim_toml, (ValueError,), _identity,
                     ".toml"))
+
+
+def _register_network_targets() -> None:
+    from experiments.fuzz_net import targets
+
+    for target in targets():
+        register(target)
+
+
+_register_network_targets()

@@ -57,7 +57,7 @@ def _seed(text: str) -> int:
 
 
 BUILTIN_TARGETS = ("calibration", "colors", "video", "frames", "csv", "controller-toml",
-                   "sim-toml")
+                   "sim-toml", "sim-packets", "ssl-log", "referee-message")
 """The targets :mod:`experiments.fuzz` defines (named here so that building the parser
 does not import Hypothesis, a test dependency)."""
 
