@@ -39,6 +39,7 @@ Association per frame (SSL-Vision-like identity, plus what SSL-Vision lacks):
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -137,6 +138,17 @@ def constant_velocity_model(dt_s: float, accel_sigma_mps2: float,
     q_yaw = Q_discrete_white_noise(dim=2, dt=dt_s, var=yaw_accel_sigma_rad_s2 ** 2)
     for (p, v), q in (((0, 2), q_lin), ((1, 3), q_lin), ((4, 5), q_yaw)):
         Q[np.ix_([p, v], [p, v])] = q
+    return F, Q
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_model(dt_s: float, accel_sigma_mps2: float,
+                  yaw_accel_sigma_rad_s2: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`constant_velocity_model`, computed once per (dt, σ, σ_yaw) — a frame's
+    tracks and every frame of a steady camera share one — and read-only."""
+    F, Q = constant_velocity_model(dt_s, accel_sigma_mps2, yaw_accel_sigma_rad_s2)
+    F.flags.writeable = False
+    Q.flags.writeable = False
     return F, Q
 
 
@@ -265,8 +277,7 @@ class RobotTracker:
                 continue
             dt_s = t_s - track.t_state_s
             if dt_s > _TIME_EPS_S:
-                F, Q = constant_velocity_model(dt_s, c.accel_sigma_mps2,
-                                               c.yaw_accel_sigma_rad_s2)
+                F, Q = _cached_model(dt_s, c.accel_sigma_mps2, c.yaw_accel_sigma_rad_s2)
                 track.kf.predict(F=F, Q=Q)
                 track.t_state_s = t_s
 
