@@ -80,6 +80,8 @@ class ServeOptions:
         duration_s: simulated seconds to serve, or None until stopped.
         multicast_interface, ttl: where multicast leaves, and how far it goes.
         listen_host: the address the ports are bound to.
+        mode: the robots' heading estimator.
+        controller: "python" or "firmware" (the C99 controller in the loop).
     """
 
     division: str = "B"
@@ -96,6 +98,8 @@ class ServeOptions:
     multicast_interface: str = LOOPBACK_INTERFACE
     ttl: int = 0
     listen_host: str = "127.0.0.1"
+    mode: str = "fusion"
+    controller: str = "python"
 
     def field(self) -> Field:
         """The division's field."""
@@ -107,7 +111,8 @@ class ServeOptions:
                             vision=self.vision, multicast_interface=self.multicast_interface,
                             ttl=self.ttl, listen_host=self.listen_host,
                             control_port=self.control_port, blue_port=self.blue_port,
-                            yellow_port=self.yellow_port)
+                            yellow_port=self.yellow_port, mode=self.mode,
+                            controller=self.controller)
 
 
 def kickoff_positions(field_: Field, n: int) -> dict[tuple[str, int], tuple[float, float, float]]:

@@ -125,6 +125,8 @@ class ServerConfig:
         geometry_period_s: geometry packet period (simulated s).
         max_lag_s: fall this far behind the schedule and the backlog is dropped (wall s).
         mode: the robots' heading estimator.
+        controller: what the robots' controllers run on, "python" (robot_ctrl) or
+            "firmware" (the C99 controller, double build: the same robots bit for bit).
     """
 
     field: Field = dataclasses.field(default_factory=Field.division_b)
@@ -143,8 +145,12 @@ class ServerConfig:
     geometry_period_s: float = 3.0
     max_lag_s: float = 0.25
     mode: str = "fusion"
+    controller: str = "python"
 
     def __post_init__(self) -> None:
+        if self.controller not in ("python", "firmware"):
+            raise ValueError("controller: must be 'python' or 'firmware', "
+                             f"got {self.controller!r}")
         n = self.team_size
         if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 16:
             raise ValueError(f"robots_per_team: must be an integer 1–16, got {n!r}")
@@ -255,7 +261,8 @@ class SimServer:
             defaults = default_positions(config.field, team, n)
             for rid in range(n):
                 x, y, th = positions.get((team, rid), defaults[rid])
-                world.add_robot(team, rid, x, y, th, mode=config.mode)
+                world.add_robot(team, rid, x, y, th, mode=config.mode,
+                                controller=config.controller)
         world.add_ball(0.0, 0.0)
         self.world = world
         self.keys = list(world.robots())

@@ -167,7 +167,7 @@ def _cmd_sim_serve(args: argparse.Namespace) -> int:
         yellow_port=args.yellow_port, referee=args.referee,
         referee_address=args.referee_address, record=Path(record) if record else None,
         duration_s=args.duration, multicast_interface=args.multicast_interface,
-        ttl=args.ttl, listen_host=args.listen)
+        ttl=args.ttl, listen_host=args.listen, mode=args.mode, controller=args.controller)
     return run_cli(options)
 
 
@@ -210,6 +210,11 @@ def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
     serve.add_argument("--duration", type=positive_float, default=None, metavar="S",
                        help="stop after S simulated seconds (default: run until Ctrl-C)")
     add_allow_long(serve, "--duration")
+    serve.add_argument("--mode", choices=["encoder", "fusion", "kalman"], default="fusion",
+                       help="every robot's onboard heading estimator (default fusion)")
+    serve.add_argument("--controller", choices=["python", "firmware"], default="python",
+                       help="the robots' controller: robot_ctrl's Python (default) or its "
+                            "C99 firmware (needs a C compiler; the same robots bit for bit)")
     serve.add_argument("--multicast-interface", default="127.0.0.1", metavar="IP",
                        help="interface multicast leaves through (default 127.0.0.1)")
     serve.add_argument("--ttl", type=bounded_int(0, 255), default=0,
