@@ -7,8 +7,9 @@ modes are compared on equal robots). Experiment 2 (Fig. 4): the straight run,
 seed ``seed``. Experiment 3 (slip): ``trials`` dash-and-push trials per mode,
 seeds ``seed + k``; ``heading_error_after_deg`` in results.json is the mean
 |error| over them (per-trial values in slip_trials.csv). Trials run in
-parallel processes; results are ordered by the trial list, so a seed gives
-the same results whatever ``jobs``.
+parallel processes or on a Ray cluster (:mod:`experiments.execution`); results
+are ordered by the trial list, so a seed gives the same results whatever the
+backend and ``jobs``.
 
 Beyond the paper, every trial seed's robot is first calibrated against the
 camera: its compass swung (:mod:`experiments.compass_cal`; modes
@@ -37,10 +38,11 @@ import numpy as np
 from tqdm import tqdm
 
 from experiments.compass_cal import CompassCalibration, swing_compass
+from experiments.execution import Backend, run_tasks
 from experiments.figures import write_figures
 from experiments.kinematics_cal import KinematicCalibration, calibrate_kinematics
 from experiments.lab import DEFAULT_LAB, Lab
-from experiments.outputs import OutputSet, pool_map
+from experiments.outputs import OutputSet
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
 from experiments.slip import SlipTrial, run_slip_trial
@@ -79,6 +81,7 @@ class ReproduceConfig:
         straight_s: length of the straight run, s (None: 30 quick, else 80).
         sweep: the K sweep (None: the quick or full one, seeded like the run).
         lab: simulator and controller configuration (TOML files; default DESIGN.md §4).
+        backend: where the tasks run (None: ``jobs`` local processes).
     """
 
     quick: bool = False
@@ -89,6 +92,12 @@ class ReproduceConfig:
     straight_s: float | None = None
     sweep: SweepConfig | None = None
     lab: Lab = DEFAULT_LAB
+    backend: Backend | None = None
+
+    @property
+    def executor(self) -> Backend:
+        """The backend the tasks run on."""
+        return self.backend if self.backend is not None else Backend("local", self.jobs)
 
     @property
     def sweep_config(self) -> SweepConfig:
@@ -207,10 +216,21 @@ def _specs(cfg: ReproduceConfig, cals: dict[int, RobotCalibrations] | None
     return specs
 
 
+def describe_task(item: object) -> str:
+    """A reproduce task's spec and seed, for a failure report."""
+    if isinstance(item, TrialSpec):
+        return f"{item.kind} {item.param:g} {item.report_mode} seed {item.seed}"
+    if isinstance(item, tuple) and isinstance(item[0], SweepConfig):
+        return f"K sweep seed {item[0].seed}"
+    if isinstance(item, tuple):
+        return f"calibrations seed {item[0]}"
+    return repr(item)
+
+
 def _map(cfg: ReproduceConfig, func, items: list, bar: tqdm) -> list:
-    """``func`` over ``items`` in ``min(cfg.jobs, len(items))`` worker processes (workers
-    ignore Ctrl-C; an interrupt stops them, :func:`experiments.outputs.pool_map`)."""
-    return pool_map(func, items, cfg.jobs, on_result=lambda _: bar.update(1))
+    """``func`` over ``items`` on ``cfg.executor``, in item order (local workers ignore
+    Ctrl-C; an interrupt stops them, :func:`experiments.execution.run_tasks`)."""
+    return run_tasks(func, items, cfg.executor, describe=describe_task, bar=bar)
 
 
 def run_all(cfg: ReproduceConfig, progress: bool = True

@@ -64,6 +64,7 @@ from pathlib import Path
 
 import numpy as np
 
+from experiments.execution import LOCAL, Backend, run_tasks
 from experiments.lab import DEFAULT_LAB, Lab
 from experiments.sweep_theory import (
     FusionErrorModel,
@@ -294,10 +295,27 @@ def _steps(cfg: SweepConfig) -> tuple[int, int]:
     return steps, first
 
 
-def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB) -> SweepResult:
+@dataclass(frozen=True)
+class _WorldTask:
+    """One world of a sweep, as a task (:mod:`experiments.execution`)."""
+
+    cfg: SweepConfig
+    world_seed: int
+    sensors: SensorSuite
+    estimator: EstimatorConfig
+    lab: Lab
+
+
+def _world_task(task: _WorldTask) -> list[_RobotRun]:
+    return _run_world(task.cfg, task.world_seed, task.sensors, task.estimator, task.lab)
+
+
+def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB,
+                backend: Backend | None = None) -> SweepResult:
     """Measure the heading error of the ``fusion`` estimator for every K; add the theory.
 
-    Deterministic for ``cfg.seed``: world s uses seed ``cfg.seed + s``. ``lab``:
+    Deterministic for ``cfg.seed``: world s uses seed ``cfg.seed + s``, whatever the
+    ``backend`` the worlds run on (default: one after the other in this process). ``lab``:
     simulator and controller configuration (TOML files).
     """
     t0 = time.perf_counter()
@@ -307,9 +325,12 @@ def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB) -> SweepResult:
     nk = len(cfg.k_values_per_s)
     ms = np.zeros((cfg.seeds, nk, cfg.robots_per_k))
     current = np.zeros((cfg.seeds, nk, cfg.robots_per_k))
-    for s in range(cfg.seeds):
+    tasks = [_WorldTask(cfg, cfg.seed + s, sensors, estimator, lab) for s in range(cfg.seeds)]
+    worlds = run_tasks(_world_task, tasks, backend if backend is not None else LOCAL,
+                       describe=lambda t: f"K sweep world seed {t.world_seed}")
+    for s, runs in enumerate(worlds):
         filled = [0] * nk
-        for run in _run_world(cfg, cfg.seed + s, sensors, estimator, lab):
+        for run in runs:
             ms[s, run.k_index, filled[run.k_index]] = run.mean_square_rad2
             current[s, run.k_index, filled[run.k_index]] = run.current_a
             filled[run.k_index] += 1

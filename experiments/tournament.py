@@ -1,8 +1,9 @@
 """Tournaments: seeded simulated matches between two estimator modes, and each side's record.
 
 :func:`run_tournament` plays seeds ``seed, seed+1, ...`` (:func:`experiments.match.run_match`)
-in worker processes and reports in seed order, so the result does not depend
-on ``jobs``.
+on an execution backend (:mod:`experiments.execution`: worker processes or a Ray
+cluster) and reports in seed order, so the result depends on neither the backend nor
+``jobs``.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ import sys
 import time
 from dataclasses import dataclass
 
+from experiments.execution import Backend, run_tasks
 from experiments.match import MatchConfig, MatchResult, json_float, run_match
-from experiments.outputs import pool_map
 from vision.field import TEAMS
 
 
@@ -152,8 +153,18 @@ def _play(cfg: MatchConfig) -> MatchResult:
     return run_match(cfg)
 
 
-def run_tournament(cfg: TournamentConfig, progress: bool = False) -> TournamentResult:
-    """Play ``cfg.matches`` matches (seeds ``seed + k``) in ``cfg.jobs`` processes."""
+def describe_match(cfg: MatchConfig) -> str:
+    """A match task's spec and seed, for a failure report."""
+    return (f"match seed {cfg.seed}: blue {cfg.blue_mode} v yellow {cfg.yellow_mode}, "
+            f"division {cfg.division}, {cfg.duration_s:g} s")
+
+
+def run_tournament(cfg: TournamentConfig, progress: bool = False,
+                   backend: Backend | None = None) -> TournamentResult:
+    """Play ``cfg.matches`` matches (seeds ``seed + k``) on ``backend`` (default: ``cfg.jobs``
+    local processes). Raises :class:`experiments.execution.TaskError` naming the matches
+    that raised, once the others have finished."""
+    backend = backend if backend is not None else Backend("local", cfg.jobs)
     configs = [cfg.match_config(k) for k in range(cfg.matches)]
     t0 = time.perf_counter()
     bar = None
@@ -161,13 +172,9 @@ def run_tournament(cfg: TournamentConfig, progress: bool = False) -> TournamentR
         from tqdm import tqdm
 
         bar = tqdm(total=len(configs), desc="matches", unit="match", file=sys.stderr)
-    def done(_: MatchResult) -> None:
-        if bar is not None:
-            bar.update(1)
-
     try:
-        # min(jobs, matches) workers that ignore Ctrl-C; an interrupt stops them.
-        results = pool_map(_play, configs, cfg.jobs, on_result=done)
+        # Local: min(jobs, matches) workers that ignore Ctrl-C; an interrupt stops them.
+        results = run_tasks(_play, configs, backend, describe=describe_match, bar=bar)
     finally:
         if bar is not None:
             bar.close()
@@ -178,6 +185,7 @@ __all__ = [
     "SideSummary",
     "TournamentConfig",
     "TournamentResult",
+    "describe_match",
     "run_tournament",
     "summarise_side",
 ]

@@ -9,6 +9,7 @@ thin and call library functions:
 * :mod:`.calibrate` — ``calibrate-kinematics``
 * :mod:`.measure` — ``measure``
 * :mod:`.match` — ``match``, ``tournament``, ``bench match``
+* :mod:`.study` — ``study SPEC.toml`` (a grid of runs on processes or a Ray cluster)
 * :mod:`.vision` — ``vision calibrate|detect|track|serve|evaluate``
 * :mod:`.config` — ``config dump|check``
 * :mod:`.firmware` — ``firmware config`` (the C controller's constants)
@@ -45,6 +46,7 @@ from experiments.cli import (
     measure,
     reproduce,
     sim,
+    study,
     team,
     vision,
 )
@@ -73,6 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     fuzz.register(sub)
     log.register(sub)
     team.register(sub)
+    study.register(sub)
     return parser
 
 

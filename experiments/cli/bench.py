@@ -1,5 +1,5 @@
-"""``smallsize bench control|sim|render|vision|firmware`` (``bench match`` joins from
-:mod:`.match`)."""
+"""``smallsize bench control|sim|render|vision|firmware|net|study`` (``bench match`` joins
+from :mod:`.match`)."""
 
 from __future__ import annotations
 
@@ -142,6 +142,25 @@ def _cmd_bench_net(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_study(args: argparse.Namespace) -> int:
+    from experiments.cli.common import fail
+    from experiments.execution import BackendError, import_ray
+    from experiments.study_bench import format_study_bench, measure_study
+
+    if not 1 <= args.matches <= 100 or not 1.0 <= args.duration <= 3600.0:
+        return fail("bench study", "--matches: 1-100 and --duration: 1-3600 s")
+    try:
+        import_ray()
+        bench = measure_study(args.matches, args.duration)
+    except BackendError as exc:
+        return fail("bench study", exc)
+    if args.json:
+        print(json.dumps(bench.to_json()))
+    else:
+        print(format_study_bench(bench))
+    return 0 if bench.identical else 1
+
+
 def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     """Add ``bench`` to the ``smallsize`` subcommands; returns its group (other modules
     add their targets to it)."""
@@ -170,4 +189,12 @@ def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
                                "packets/s, commands/s, real-time factor at --max-speed")
     net.add_argument("--json", action="store_true", help="print JSON")
     net.set_defaults(func=_cmd_bench_net)
+    study = bench_sub.add_parser("study", help="the execution backends on this machine: a "
+                                 "tournament on 1 and 2 processes and on Ray (2 CPUs), Ray's "
+                                 "overhead per task (needs the cluster extra)")
+    study.add_argument("--json", action="store_true", help="print JSON")
+    study.add_argument("--matches", type=int, default=8, help="matches (default 8)")
+    study.add_argument("--duration", type=float, default=60.0,
+                       help="length of each match, s (default 60)")
+    study.set_defaults(func=_cmd_bench_study)
     return bench_sub

@@ -12,6 +12,7 @@ from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, NoReturn
 
 if TYPE_CHECKING:
+    from experiments.execution import Backend, TaskError
     from experiments.lab import Lab
 
 
@@ -214,3 +215,43 @@ def nonneg_float(text: str) -> float:
     if not (math.isfinite(value) and value >= 0):
         raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
     return value
+
+
+# ------------------------------------------------------------------- backends
+
+
+def add_backend(parser: argparse.ArgumentParser) -> None:
+    """Add ``--backend local|ray`` and ``--address HOST:PORT|auto`` (where the tasks run,
+    :mod:`experiments.execution`) to ``parser``."""
+    parser.add_argument("--backend", choices=("local", "ray"), default="local",
+                        help="local: worker processes on this machine (default); ray: Ray "
+                             "tasks (pip install '.[cluster]'); results do not depend on it")
+    parser.add_argument("--address", metavar="HOST:PORT|auto", default=None,
+                        help="with --backend ray: the cluster's address (`ray start --head` "
+                             "prints it; auto: the cluster running here); default: start a "
+                             "local Ray instance of --jobs CPUs")
+
+
+def backend_from_args(args: argparse.Namespace, jobs: int) -> Backend:
+    """The :class:`experiments.execution.Backend` of ``--backend``/``--address``/``jobs``.
+
+    Raises :class:`experiments.execution.BackendError` (one line, exit 2): ``--address``
+    with the local backend, Ray not installed, an address where no cluster answers."""
+    from experiments.execution import Backend, check_address, import_ray
+
+    backend = Backend(args.backend, jobs, args.address)
+    if backend.kind == "ray":
+        import_ray()
+        if backend.address is not None:
+            check_address(backend.address)
+    return backend
+
+
+def report_task_errors(prog: str, error: TaskError) -> int:
+    """One line per failed task of a :class:`experiments.execution.TaskError` on stderr
+    (``smallsize PROG: task I (SPEC) failed: ...``) and a total; returns the exit status 1."""
+    for failure in error.failures:
+        print(f"smallsize {prog}: {failure.line()}", file=sys.stderr)
+    print(f"smallsize {prog}: {len(error.failures)} of {error.total} task(s) failed",
+          file=sys.stderr)
+    return 1

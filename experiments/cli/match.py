@@ -8,6 +8,7 @@ Registered into the ``smallsize`` parser by :func:`register` (called from
                     [--log OUT.jsonl] [--ssl-log OUT.log] [--json OUT.json]
     smallsize tournament --matches N --blue MODE --yellow MODE [--jobs N]
                     [--duration S] [--seed N] [--json OUT]
+                    [--backend local|ray] [--address HOST:PORT|auto]
     smallsize bench match [--json] [--profile]
 
 Bad values exit with code 2 and a message on stderr; so do output paths
@@ -35,13 +36,16 @@ from experiments.cli.common import (
     MAX_REPEATS,
     ONE_DAY_S,
     add_allow_long,
+    add_backend,
     add_force,
+    backend_from_args,
     bounded_int,
     check_count,
     check_duration,
     check_jobs,
     check_seed_span,
     finite_float,
+    report_task_errors,
     seed,
 )
 from robot_ctrl.estimators import MODES
@@ -183,6 +187,7 @@ def format_tournament(result: TournamentResult) -> str:
 
 def _cmd_tournament(args: argparse.Namespace) -> int:
     from experiments import tournament
+    from experiments.execution import BackendError, TaskError
     from experiments.outputs import OutputError, OutputSet
 
     message = _check_common(args)
@@ -201,7 +206,8 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         cfg = tournament.TournamentConfig(matches=args.matches, blue_mode=args.blue,
                                           yellow_mode=args.yellow, duration_s=args.duration,
                                           seed=args.seed, jobs=jobs)
-    except ValueError as exc:
+        backend = backend_from_args(args, jobs)
+    except (ValueError, BackendError) as exc:
         return _fail("tournament", str(exc))
     outputs = OutputSet(force=args.force)
     try:
@@ -210,7 +216,15 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         outputs.discard()
         return _fail("tournament", str(exc))
     with outputs:
-        result = tournament.run_tournament(cfg, progress=sys.stderr.isatty())
+        try:
+            result = tournament.run_tournament(cfg, progress=sys.stderr.isatty(),
+                                               backend=backend)
+        except TaskError as exc:
+            outputs.discard()
+            return report_task_errors("tournament", exc)
+        except BackendError as exc:
+            outputs.discard()
+            return _fail("tournament", str(exc))
         if json_tmp is not None:
             json_tmp.write_text(_json_text(result.to_json()), encoding="utf-8")
         try:
@@ -285,8 +299,8 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
 
     tour = sub.add_parser(
         "tournament", help="play seeded matches in parallel and compare two estimator modes",
-        description="Play N matches (seeds seed, seed+1, ...) in worker processes; the "
-                    "results do not depend on --jobs.")
+        description="Play N matches (seeds seed, seed+1, ...) in worker processes or on a "
+                    "Ray cluster; the results depend on neither --jobs nor --backend.")
     tour.add_argument("--matches", type=int, required=True, metavar="N",
                       help=f"matches, 1-{MAX_MATCHES}")
     _add_modes(tour)
@@ -300,6 +314,7 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
     tour.add_argument("--seed", type=seed, default=1, metavar="N",
                       help="first seed (0 <= N, N + matches - 1 < 2**63; default 1)")
     tour.add_argument("--json", metavar="OUT", help="write the results as JSON")
+    add_backend(tour)
     add_force(tour)
     tour.set_defaults(func=_cmd_tournament)
 

@@ -17,12 +17,15 @@ from pathlib import Path
 from experiments.cli.common import (
     MAX_JOBS,
     MAX_SEEDS,
+    add_backend,
+    backend_from_args,
     check_count,
     check_jobs,
     check_seed_span,
     fail,
     finite_float,
     lab_from_args,
+    report_task_errors,
     seed,
 )
 
@@ -31,6 +34,7 @@ EXIT_BAD_INPUT = 2
 
 
 def _cmd_sweep_k(args: argparse.Namespace) -> int:
+    from experiments.execution import BackendError, TaskError
     from experiments.lab import Lab
     from experiments.outputs import OutputError, check_folder
     from experiments.sweep import (
@@ -56,9 +60,19 @@ def _cmd_sweep_k(args: argparse.Namespace) -> int:
             return fail("sweep k", message)
         check_folder(args.out, option="--out", inputs=(args.sim, args.robot),
                      names=("sweep_k.json", "sweep_k.png"))
-    except (ValueError, OutputError) as exc:
+        jobs = args.jobs if args.jobs is not None else 1
+        message = check_jobs(jobs)
+        if message:
+            return fail("sweep k", message)
+        backend = backend_from_args(args, jobs)
+    except (ValueError, OutputError, BackendError) as exc:
         return fail("sweep k", exc)
-    result = run_k_sweep(cfg, lab=lab)
+    try:
+        result = run_k_sweep(cfg, lab=lab, backend=backend)
+    except TaskError as exc:
+        return report_task_errors("sweep k", exc)
+    except BackendError as exc:
+        return fail("sweep k", exc)
     try:
         json_path, png_path = write_sweep_outputs(result, Path(args.out))
     except (OSError, OutputError) as exc:
@@ -97,11 +111,15 @@ def register_sweep(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
                    help=f"number of worlds (seeds), 1-{MAX_SEEDS}")
     k.add_argument("--sim", metavar="SIM.toml", help="simulator configuration (TOML)")
     k.add_argument("--robot", metavar="ROBOT.toml", help="controller configuration (TOML)")
+    k.add_argument("--jobs", type=int, default=None,
+                   help=f"worker processes, 1-{MAX_JOBS}, at most one per world (default 1)")
+    add_backend(k)
     k.set_defaults(func=_cmd_sweep_k)
     return sweep
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from experiments.execution import BackendError, TaskError
     from experiments.outputs import OutputError, check_folder
     from experiments.reproduce import OUTPUT_NAMES, ReproduceConfig, default_jobs, reproduce
 
@@ -113,7 +131,12 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     if lab is None:
         return 2
     out_dir = Path(args.out)
-    cfg = ReproduceConfig(quick=args.quick, seed=args.seed, jobs=jobs, out_dir=out_dir, lab=lab)
+    try:
+        backend = backend_from_args(args, jobs)
+    except BackendError as exc:
+        return fail("reproduce", exc)
+    cfg = ReproduceConfig(quick=args.quick, seed=args.seed, jobs=jobs, out_dir=out_dir, lab=lab,
+                          backend=backend)
     message = check_seed_span(args.seed, max(cfg.rotation_trials, cfg.sweep_config.seeds),
                               "trials")
     if message:
@@ -125,11 +148,13 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         return fail("reproduce", exc)
     try:
         out = reproduce(cfg, progress=not args.no_progress)
-    except OutputError as exc:
+    except TaskError as exc:
+        return report_task_errors("reproduce", exc)
+    except (OutputError, BackendError) as exc:
         return fail("reproduce", exc)
     print(out.text())
     print(f"\nwrote {cfg.out_dir}/results.json, calibration.json, CSVs and figures "
-          f"({out.results['wall_time_s']:.0f} s, {jobs} job(s))")
+          f"({out.results['wall_time_s']:.0f} s, {backend.describe()})")
     return 0
 
 
@@ -148,6 +173,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help=f"worker processes, 1-{MAX_JOBS} (4 × cores; more is refused), "
                           "used at most one per task (default: all cores)")
     rep.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_backend(rep)
     rep.add_argument("--sim", metavar="SIM.toml",
                      help="simulator configuration: robot as built, sensors, ball, camera "
                      "(write the defaults with `smallsize sim config dump`)")

@@ -42,6 +42,11 @@ LEAVES = [
     ["vision", "serve", "v.avi", "--calib", "c.yaml"],
     ["team", "--color", "blue"],
     ["bench", "net"],
+    ["study", "spec.toml"],
+    ["bench", "study"],
+    ["tournament", "--matches", "2", "--backend", "ray", "--address", "127.0.0.1:6379"],
+    ["reproduce", "--backend", "ray"],
+    ["sweep", "k", "--backend", "local", "--jobs", "2"],
 ]
 
 
