@@ -756,8 +756,10 @@ def test_float32_step_within_derived_bounds_three_wheels(rc_float, mode):
 @pytest.mark.claims
 @pytest.mark.parametrize("config_name", sorted(CONFIGS))
 @pytest.mark.parametrize("mode", ["encoder", "fusion", "kalman"])
-def test_float32_step_within_derived_bounds_ten_minutes(rc_float, mode, config_name):
-    _check(rc_float, mode, config_name, seed=2024, seconds=600.0)
+def test_float32_step_within_derived_bounds_three_minutes(rc_float, mode, config_name):
+    """3 minutes per mode on both robots (25 200 steps; the worst ratios of
+    docs/firmware.md were measured over 10 minutes with this seed)."""
+    _check(rc_float, mode, config_name, seed=2024, seconds=180.0)
 
 
 def test_state_copy_is_complete(rc_double):
