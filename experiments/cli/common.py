@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, NoReturn
 if TYPE_CHECKING:
     from experiments.execution import Backend, TaskError
     from experiments.lab import Lab
+    from sslproto.udp import Address
 
 
 def lab_from_args(args: argparse.Namespace, prog: str) -> Lab | None:
@@ -132,6 +133,28 @@ def seed(text: str) -> int:
     return value
 
 
+def address_arg(text: str) -> Address:
+    """``type=`` of a ``HOST:PORT`` option (an IPv4 literal: a multicast group or a
+    unicast address, and a port)."""
+    from sslproto.udp import AddressError, parse_address
+
+    try:
+        return parse_address(text)
+    except AddressError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def interface_arg(text: str) -> str:
+    """``type=`` of ``--multicast-interface`` (the IPv4 address of a local interface)."""
+    import ipaddress
+
+    try:
+        return str(ipaddress.IPv4Address(text))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be the IPv4 address of a local interface, got {text!r}") from None
+
+
 def bounded_int(low: int, high: int) -> Callable[[str], int]:
     """``type=`` of an integer in [low, high]."""
 
@@ -144,6 +167,10 @@ def bounded_int(low: int, high: int) -> Callable[[str], int]:
 
     parse.__name__ = f"int_{low}_{high}"
     return parse
+
+
+ttl_arg = bounded_int(0, 255)
+"""``type=`` of ``--ttl``: multicast time-to-live, 0 (this host only) … 255."""
 
 
 def check_jobs(value: int, flag: str = "--jobs") -> str | None:

@@ -19,40 +19,17 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
-from experiments.cli.common import fail, nonneg_float, positive_float
+from experiments.cli.common import (
+    address_arg,
+    fail,
+    interface_arg,
+    nonneg_float,
+    positive_float,
+    ttl_arg,
+)
 
 if TYPE_CHECKING:
     from sslproto.logstats import LogSummary
-    from sslproto.udp import Address
-
-
-def _address(text: str) -> Address:
-    from sslproto.udp import AddressError, parse_address
-
-    try:
-        return parse_address(text)
-    except AddressError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-def _interface(text: str) -> str:
-    import ipaddress
-
-    try:
-        return str(ipaddress.IPv4Address(text))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"must be the IPv4 address of a local interface, got {text!r}") from None
-
-
-def _ttl(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 0 <= value <= 255:
-        raise argparse.ArgumentTypeError(f"must be in 0 .. 255, got {text!r}")
-    return value
 
 
 def _open_error(prog: str, path: str, exc: Exception) -> int:
@@ -179,20 +156,20 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="playback speed, 1 = as recorded (default 1)")
     play_p.add_argument("--max-seconds", type=nonneg_float, default=None, metavar="S",
                         help="stop after S seconds of the recording (default: all of it)")
-    play_p.add_argument("--vision-address", type=_address, default=defaults.VISION,
+    play_p.add_argument("--vision-address", type=address_arg, default=defaults.VISION,
                         metavar="HOST:PORT", help=f"vision 2014 (default {defaults.VISION})")
-    play_p.add_argument("--referee-address", type=_address, default=defaults.REFEREE,
+    play_p.add_argument("--referee-address", type=address_arg, default=defaults.REFEREE,
                         metavar="HOST:PORT", help=f"referee (default {defaults.REFEREE})")
-    play_p.add_argument("--tracker-address", type=_address, default=defaults.TRACKER,
+    play_p.add_argument("--tracker-address", type=address_arg, default=defaults.TRACKER,
                         metavar="HOST:PORT", help=f"tracker (default {defaults.TRACKER})")
-    play_p.add_argument("--vision-legacy-address", type=_address,
+    play_p.add_argument("--vision-legacy-address", type=address_arg,
                         default=defaults.VISION_LEGACY, metavar="HOST:PORT",
                         help=f"vision 2010, legacy logs (default {defaults.VISION_LEGACY})")
-    play_p.add_argument("--multicast-interface", type=_interface, default="127.0.0.1",
+    play_p.add_argument("--multicast-interface", type=interface_arg, default="127.0.0.1",
                         metavar="IPV4",
                         help="address of the interface multicast leaves through (default "
                              "127.0.0.1: this host only; a team sets its field network's)")
-    play_p.add_argument("--ttl", type=_ttl, default=0,
+    play_p.add_argument("--ttl", type=ttl_arg, default=0,
                         help="multicast time-to-live (default 0: never leaves this host; "
                              "1: the local network)")
     play_p.set_defaults(func=_cmd_log_play)

@@ -18,14 +18,17 @@ from experiments.cli.common import (
     ONE_DAY_S,
     add_allow_long,
     add_force,
+    address_arg,
     angle_deg,
     check_count,
     check_duration,
     check_seed_span,
     fail,
+    interface_arg,
     lab_from_args,
     positive_float,
     seed,
+    ttl_arg,
     write_text_output,
 )
 
@@ -130,15 +133,6 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
-def _address(text: str) -> object:
-    from sslproto.udp import AddressError, parse_address
-
-    try:
-        return parse_address(text)
-    except AddressError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
-
-
 def _cmd_sim_serve(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -186,7 +180,7 @@ def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
     pace.add_argument("--speed", type=positive_float, default=1.0,
                       help="simulated seconds per wall second (default 1)")
     pace.add_argument("--max-speed", action="store_true", help="as fast as possible")
-    serve.add_argument("--vision-address", type=_address, default="224.5.23.2:10020",
+    serve.add_argument("--vision-address", type=address_arg, default="224.5.23.2:10020",
                        help="where detections and geometry go (default 224.5.23.2:10020; "
                             "a unicast 127.0.0.1:PORT works too)")
     serve.add_argument("--control-port", type=port, default=10300,
@@ -201,7 +195,7 @@ def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
     serve.add_argument("--referee", action=argparse.BooleanOptionalAction, default=True,
                        help="run our automatic referee and publish Referee messages "
                             "(default: on)")
-    serve.add_argument("--referee-address", type=_address, default="224.5.23.1:10003",
+    serve.add_argument("--referee-address", type=address_arg, default="224.5.23.1:10003",
                        help="where the referee messages go (default 224.5.23.1:10003)")
     serve.add_argument("--record", metavar="FILE.log",
                        help="write every published packet to this SSL log file (.log.gz: "
@@ -215,9 +209,10 @@ def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
     serve.add_argument("--controller", choices=["python", "firmware"], default="python",
                        help="the robots' controller: robot_ctrl's Python (default) or its "
                             "C99 firmware (needs a C compiler; the same robots bit for bit)")
-    serve.add_argument("--multicast-interface", default="127.0.0.1", metavar="IP",
+    serve.add_argument("--multicast-interface", type=interface_arg, default="127.0.0.1",
+                       metavar="IP",
                        help="interface multicast leaves through (default 127.0.0.1)")
-    serve.add_argument("--ttl", type=bounded_int(0, 255), default=0,
+    serve.add_argument("--ttl", type=ttl_arg, default=0,
                        help="multicast time-to-live (default 0: this host only; 1: the "
                             "local network)")
     serve.set_defaults(func=_cmd_sim_serve)

@@ -10,51 +10,26 @@ unicast ``127.0.0.1:PORT``), sends ``RobotControl`` to the simulator's team port
 are stopped (HALT). Exit 0 after ``--duration``; 2 with one line for bad arguments or a
 port in use; 130 on Ctrl-C (the robots are sent stop commands first).
 
-Also the network option types that ``vision serve`` shares: :func:`address_arg`,
-:func:`interface_arg`, :func:`ttl_arg`.
+The network option types are :mod:`experiments.cli.common`'s (shared with ``sim
+serve``, ``vision serve`` and ``log play``).
 """
 
 from __future__ import annotations
 
 import argparse
-import ipaddress
 import sys
 from typing import TYPE_CHECKING
 
-from experiments.cli.common import fail, positive_float, seed
+from experiments.cli.common import (
+    address_arg,
+    fail,
+    interface_arg,
+    positive_float,
+    seed,
+)
 
 if TYPE_CHECKING:
-    from sslproto.udp import Address
-
-
-def address_arg(text: str) -> Address:
-    """``type=`` of a ``HOST:PORT`` option (an IPv4 literal and a port)."""
-    from sslproto.udp import AddressError, parse_address
-
-    try:
-        return parse_address(text)
-    except AddressError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-def interface_arg(text: str) -> str:
-    """``type=`` of ``--multicast-interface`` (the IPv4 address of a local interface)."""
-    try:
-        return str(ipaddress.IPv4Address(text))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"must be the IPv4 address of a local interface, got {text!r}") from None
-
-
-def ttl_arg(text: str) -> int:
-    """``type=`` of ``--ttl`` (0 .. 255)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 0 <= value <= 255:
-        raise argparse.ArgumentTypeError(f"must be in 0 .. 255, got {text!r}")
-    return value
+    pass
 
 
 def _cmd_team(args: argparse.Namespace) -> int:

@@ -438,7 +438,7 @@ def _cmd_serve(args: argparse.Namespace) -> int:
 
 def add_serve_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``serve`` on the ``vision`` subparsers."""
-    from experiments.cli.team import address_arg, interface_arg, ttl_arg
+    from experiments.cli.common import address_arg, interface_arg, ttl_arg
     from sslproto.defaults import TRACKER, VISION
 
     serve = subparsers.add_parser(

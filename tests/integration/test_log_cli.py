@@ -136,7 +136,7 @@ def test_log_play_refuses_bad_flags_in_one_line(tmp_path, capsys):
     write_match_log(path, seconds=0.1)
     for flags, why in [(["--vision-address", "vision:10006"], "IPv4"),
                        (["--speed", "0"], "must be > 0"),
-                       (["--ttl", "300"], "0 .. 255"),
+                       (["--ttl", "300"], "[0, 255]"),
                        (["--multicast-interface", "eth0"], "IPv4 address")]:
         with pytest.raises(SystemExit) as caught:
             main(["log", "play", str(path), *flags])
