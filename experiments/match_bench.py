@@ -8,10 +8,11 @@ seconds per second; :func:`bench_match` uses the wall clock (what a user
 waits), :func:`measure_match` also reports process CPU time, which other
 load on a shared machine does not inflate.
 
-Team AI budget (:func:`bench_team_step`): the simulator alone runs 12 robots
-and a ball at ≈ 24× real time, and a match should run at ≥ 10×, so both teams'
-AI plus the world model have about 1 ms per 60 Hz frame: ≈ 400 µs per
-``Team.step``. The game is real (Division B, fusion robots,
+Team AI budget (:func:`bench_team_step`): the simulator alone runs a 6 v 6
+match's world at several times a match's real-time factor
+(:func:`measure_simulator_alone`, the same-run reference of :func:`bench_match_series`),
+and a match should run at ≥ 20×, so both teams' AI plus the world model have well
+under 1 ms per 60 Hz frame. The game is real (Division B, fusion robots,
 :class:`~experiments.worlds.FastWorldModel`, FORCE_START, both teams
 playing), so the states the AI sees are the ones of a match; only the
 ``Team.step`` calls are timed.
@@ -58,14 +59,75 @@ class MatchTiming:
 
 
 def measure_match(duration_s: float = 20.0, seed: int = 1, division: str = "B",
-                  blue_mode: str = "fusion", yellow_mode: str = "fusion") -> MatchTiming:
-    """Play one short match (two halves of ``duration_s / 2``) and time it."""
+                  blue_mode: str = "fusion", yellow_mode: str = "fusion",
+                  controller: str = "firmware") -> MatchTiming:
+    """Play one short match (two halves of ``duration_s / 2``) and time it;
+    ``controller`` is what the robots' controllers run on ("firmware" or "python")."""
     cfg = MatchConfig(division=division, duration_s=duration_s, blue_mode=blue_mode,
-                      yellow_mode=yellow_mode, seed=seed)
+                      yellow_mode=yellow_mode, seed=seed, controller_runs_on=controller)
     cpu0, wall0 = time.process_time(), time.perf_counter()
     result = run_match(cfg)
     return MatchTiming(result.sim_time_s, time.perf_counter() - wall0,
                        time.process_time() - cpu0)
+
+
+def measure_simulator_alone(duration_s: float = 20.0, seed: int = 1, division: str = "B",
+                            controller: str = "firmware") -> MatchTiming:
+    """The match's simulator without the game (the same-run reference of a match): the
+    division's field, both full teams in kick-off formation running their controllers
+    (fusion, holding their start poses), the ball, no logging, for ``duration_s``."""
+    field_ = MatchConfig(division=division).field()
+    world = World(field_, seed=seed, log=False)
+    for team in TEAMS:
+        for rid, (x, y, th) in enumerate(kickoff_formation(field_, team,
+                                                           field_.team_count_max)):
+            world.add_robot(team, rid, x, y, th, controller=controller)
+    world.add_ball(0.0, 0.0)
+    world.run_for(0.2)  # warm up
+    cpu0, wall0 = time.process_time(), time.perf_counter()
+    world.run_for(duration_s)
+    return MatchTiming(duration_s, time.perf_counter() - wall0, time.process_time() - cpu0)
+
+
+@dataclass(frozen=True)
+class MatchPoint:
+    """One match size: medians of the match's and of its simulator alone's real-time
+    factors (wall clock), interleaved in the same run."""
+
+    division: str
+    robots_per_team: int
+    rtf_wall: float
+    rtf_cpu: float
+    simulator_alone_rtf: float
+
+    @property
+    def ratio(self) -> float:
+        """The match's real-time factor over its simulator's alone."""
+        return self.rtf_wall / self.simulator_alone_rtf
+
+
+def bench_match_series(duration_s: float = 20.0, repeats: int = 3, seed: int = 1,
+                       controller: str = "firmware",
+                       divisions: tuple[str, ...] = ("B", "A")) -> tuple[MatchPoint, ...]:
+    """6 v 6 (Division B) and 11 v 11 (Division A) matches of ``duration_s``, each
+    beside its simulator alone (:func:`measure_simulator_alone`), ``repeats`` times
+    interleaved (seeds ``seed, seed+1, ...``); medians."""
+    if repeats < 1:
+        raise ValueError(f"repeats: must be >= 1, got {repeats!r}")
+    warm_up()
+    points = []
+    for division in divisions:
+        matches, alone = [], []
+        for k in range(repeats):
+            matches.append(measure_match(duration_s, seed + k, division,
+                                         controller=controller))
+            alone.append(measure_simulator_alone(duration_s, seed + k, division,
+                                                 controller).rtf_wall)
+        points.append(MatchPoint(division, MatchConfig(division=division).team_size,
+                                 statistics.median(t.rtf_wall for t in matches),
+                                 statistics.median(t.rtf_cpu for t in matches),
+                                 statistics.median(alone)))
+    return tuple(points)
 
 
 def warm_up() -> None:
@@ -92,9 +154,10 @@ _GROUPS = (("robot_ctrl", "/robot_ctrl/"), ("sim2d", "/sim2d/"),
            ("vision", "/vision/"))
 
 
-def profile_match(duration_s: float = 20.0, seed: int = 1, top: int = 25) -> str:
+def profile_match(duration_s: float = 20.0, seed: int = 1, top: int = 25,
+                  controller: str = "firmware") -> str:
     """cProfile a short match: self time grouped by package, then the top functions."""
-    cfg = MatchConfig(duration_s=duration_s, seed=seed)
+    cfg = MatchConfig(duration_s=duration_s, seed=seed, controller_runs_on=controller)
     warm_up()
     profiler = cProfile.Profile()
     profiler.enable()
@@ -187,11 +250,14 @@ def bench_all(seconds: float = 10.0, seed: int = 0) -> dict[str, float]:
 
 
 __all__ = [
+    "MatchPoint",
     "MatchTiming",
     "bench_all",
     "bench_match",
+    "bench_match_series",
     "bench_team_step",
     "measure_match",
+    "measure_simulator_alone",
     "profile_match",
     "warm_up",
 ]

@@ -172,7 +172,8 @@ SNAPSHOT_VALUES: frozenset[tuple[str, str]] = frozenset({
 """Functions a snapshot may store but not call."""
 
 SNAPSHOT_METHODS: frozenset[tuple[str, str, str]] = frozenset({
-    ("sim2d.world", "World", "_on_post_solve"),  # the pymunk collision callback
+    ("sim2d.world", "World", "_on_contact_begin"),  # the pymunk collision callback
+    ("sim2d.world", "World", "_on_post_solve"),  # the same in snapshots before 2026-12-18
 })
 """(module, class, method) of the bound methods a snapshot may store (not call)."""
 

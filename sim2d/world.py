@@ -21,7 +21,10 @@ order attached. Every tick: the parts that are due run (the controllers
 first, after their sensors are sampled; then the callbacks), then motors and wheel
 traction act on the chassis (:func:`sim2d.kernels.wheel_traction_step`),
 the ball feels the carpet, and pymunk integrates the bodies and resolves
-contacts. Every first contact of two bodies becomes an :class:`Event`.
+contacts. Every first contact of two bodies becomes an :class:`Event` (only first
+contacts reach Python, through pymunk's begin callback; their impulses are read after
+the step). Body state crosses between pymunk and the kernels in one batched C call
+each way (:class:`sim2d.space_io.SpaceIO`).
 Event times are ``tick / 840``; nothing reads the wall clock, and the same
 seed gives the same run bit for bit.
 
@@ -99,6 +102,7 @@ from sim2d.sensors import (
     GyroParams,
     counts_to_speed_mps,
 )
+from sim2d.space_io import SpaceIO
 from vision.field import TEAMS, Field
 
 if TYPE_CHECKING:
@@ -110,6 +114,8 @@ CONTROLLERS = ("python", "firmware")
 _WALL_RADIUS_M = 0.005
 _COLLISION_EVENT_MIN_IMPULSE_NS = 1e-4
 _MAX_TICKS = 2**53
+_DUE_TABLE_MAX_TICKS = 5040
+"""Longest cycle of periodic parts tabulated tick by tick (lcm of their periods, ticks)."""
 """Longest run: beyond 2⁵³ ticks (3.4e5 years) ``tick / 840`` is no longer exact."""
 
 
@@ -186,13 +192,6 @@ class _Robot:
         self.faults: FaultInjector | None = None  # World.inject_fault
 
 
-def _rows_selector(rows: list[int]) -> slice | np.ndarray:
-    """A slice when ``rows`` are consecutive (cheaper to index with), else an array."""
-    if rows and rows == list(range(rows[0], rows[0] + len(rows))):
-        return slice(rows[0], rows[0] + len(rows))
-    return np.array(rows, dtype=np.intp)
-
-
 class World:
     """A field with robots, an optional ball, sensors, and one 840 Hz clock.
 
@@ -234,13 +233,18 @@ class World:
         self._firmware: dict[str, FirmwareBatch] = {}  # precision → its robots' batch
         self._started = False
         self._names: dict[int, str] = {}
+        self._actuators_armed = False  # True once a kicker is armed or a dribbler on
+        self._firmware_special = False  # True once a robot has faults or lost its radio
+        self._tabulate_due()
 
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.collision_slop = 0.0005     # m; pymunk's default 0.1 is for pixels
         space.iterations = 20
         self.space = space
-        space.on_collision(post_solve=self._on_post_solve)
+        # First contacts only reach Python (begin); their impulses are read after the step.
+        space.on_collision(begin=self._on_contact_begin)
+        self._contacts: list[pymunk.Arbiter] = []
         static = space.static_body
         for k, ((x0, y0), (x1, y1)) in enumerate(field.wall_segments()):
             mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
@@ -447,7 +451,22 @@ class World:
             raise ValueError(f"name: must be a non-empty string, got {name!r}")
         part = self._scheduler.declare(name, period_ticks, offset_ticks)
         self._callbacks[part] = callback
+        self._tabulate_due()
         return part
+
+    def _tabulate_due(self) -> None:
+        """The parts due at each tick of one cycle of the scheduler (the lcm of the
+        periods), so a tick looks them up instead of asking every part; none when the
+        cycle is longer than ``_DUE_TABLE_MAX_TICKS`` (the scheduler is asked then)."""
+        cycle = 1
+        for part in self._scheduler.parts:
+            cycle = math.lcm(cycle, part.rate.period_ticks)
+            if cycle > _DUE_TABLE_MAX_TICKS:
+                self._due_table: tuple[tuple[Part, ...], ...] = ()
+                self._due_period = 1
+                return
+        self._due_table = tuple(self._scheduler.due(k) for k in range(cycle))
+        self._due_period = cycle
 
     # -------------------------------------------------------------- commands
 
@@ -484,6 +503,7 @@ class World:
     def set_radio_lost(self, team: str, robot_id: int, lost: bool) -> None:
         """Cut (or restore) a robot's radio; its watchdog then stops it."""
         self._robot(team, robot_id).radio.lost = bool(lost)
+        self._firmware_special = True  # the firmware robots' per-robot path from now on
 
     def inject_fault(self, team: str, robot_id: int, fault: Fault) -> None:
         """Schedule a :class:`~sim2d.sensors.Fault` on a robot (before or while running).
@@ -498,6 +518,7 @@ class World:
             robot.config.robot.wheel_count, self._control.rate, self.seed,
             (TEAMS.index(team), robot_id), robot.spec.chassis.radius_m)
         injector.add(fault, now_tick=self.tick)
+        self._firmware_special = True
         if robot.faults is None:
             robot.faults = injector
             robot.link = FaultyLink(robot.radio, injector)
@@ -524,10 +545,13 @@ class World:
                              f"SSL kicker is faster; the ball is capped at "
                              f"{MAX_BALL_SPEED_MPS:g} m/s), got {speed_mps!r}")
         robot.kick_speed_mps = min(speed, MAX_BALL_SPEED_MPS)
+        self._actuators_armed = self._actuators_armed or robot.kick_speed_mps > 0.0
 
     def dribble(self, team: str, robot_id: int, on: bool) -> None:
         """Switch the dribbler: while on, a ball at the front is held there."""
-        self._robot(team, robot_id).dribbler_on = bool(on)
+        robot = self._robot(team, robot_id)
+        robot.dribbler_on = bool(on)
+        self._actuators_armed = self._actuators_armed or robot.dribbler_on
 
     def teleport_robot(self, team: str, robot_id: int, x_m: float, y_m: float,
                        theta_rad: float, vx_mps: float = 0.0, vy_mps: float = 0.0,
@@ -733,11 +757,25 @@ class World:
         state.pop("_buf_set", None)
         state.pop("_buf_pos", None)
         state.pop("_firmware_rows", None)    # rebuilt on load
+        state.pop("_firmware_index", None)
         state.pop("_firmware_robots", None)
+        state.pop("_io", None)
+        state.pop("_tick_data", None)
+        state.pop("_traction", None)
+        state.pop("_due_table", None)
+        state.pop("_due_period", None)
+        state.pop("_set_array", None)
         return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
+        self._contacts = []
+        self._actuators_armed = True  # re-derived on the first tick
+        self._firmware_special = True
+        self._tabulate_due()
+        if self.space._handlers.get((None, None)) is not None:  # snapshots of the
+            self.space.on_collision(begin=self._on_contact_begin,  # post-solve days
+                                    post_solve=pymunk.empty_callback)
         # pymunk body ids are addresses: new ones after unpickling.
         self._names = {self.space.static_body.id: "wall"}
         for r in self._robots:
@@ -745,9 +783,7 @@ class World:
         if self._ball_body is not None:
             self._names[self._ball_body.id] = "ball"
         if self._started:
-            self._buf_get = pmb.Buffer()
-            self._buf_set = pmb.Buffer()
-            self._buf_pos = pmb.Buffer()
+            self._traction = kernels.traction_constants(self._geom, self._drive, DT_S)
             self._layout_bodies()
             self._layout_firmware()
 
@@ -796,6 +832,7 @@ class World:
         for r in self._robots:
             self._geom[r.index] = wheel_geometry_rows(r.build, r.spec.drive, r.spec.chassis)
             self._drive[r.index] = drive_row(r.spec.chassis, r.spec.drive)
+        self._traction = kernels.traction_constants(self._geom, self._drive, DT_S)
         self._wheel = np.zeros((n, nw, 3))
         self._voltage = np.zeros((n, nw))
         self._slip = np.zeros((n, nw))
@@ -826,9 +863,6 @@ class World:
             self._speed_per_count = (counts_to_speed_mps(
                 np.ones((n, nw)), 1.0, 1.0, self._control_period_s)
                 * (self._nominal_radius / believed_counts)[:, None])
-        self._buf_get = pmb.Buffer()
-        self._buf_set = pmb.Buffer()
-        self._buf_pos = pmb.Buffer()
         self._layout_bodies()
         self._started = True
 
@@ -842,8 +876,8 @@ class World:
         where = {bid: k for k, bid in enumerate(ids)}
         self._robot_rows = np.array([where[r.body.id] for r in self._robots], dtype=np.int64)
         self._ball_row = where[self._ball_body.id] if self._ball_body is not None else -1
-        self._get_flags = (pmb.BodyFields.ANGLE | pmb.BodyFields.VELOCITY
-                           | pmb.BodyFields.ANGULAR_VELOCITY)
+        self._get_flags = (pmb.BodyFields.POSITION | pmb.BodyFields.ANGLE
+                           | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY)
         layout = pmb.get_body_layout(self._get_flags)
         self._stride = layout.float_stride
         self._col_angle = layout[pmb.BodyFields.ANGLE][0]
@@ -851,14 +885,11 @@ class World:
         self._col_w = layout[pmb.BodyFields.ANGULAR_VELOCITY][0]
         self._set_flags = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
         set_layout = pmb.get_body_layout(self._set_flags)
-        self._set_stride = set_layout.float_stride
         self._set_vel = set_layout[pmb.BodyFields.VELOCITY][0]
         self._set_w = set_layout[pmb.BodyFields.ANGULAR_VELOCITY][0]
-        self._set_array = np.zeros((self._batch_count, self._set_stride))
-        self._direct = len(self._robots) + (self._ball_body is not None) <= 2
-        pos_layout = pmb.get_body_layout(pmb.BodyFields.POSITION)
-        self._pos_stride = pos_layout.float_stride
-        self._col_pos = pos_layout[pmb.BodyFields.POSITION][0]
+        self._io = SpaceIO(self.space, self._get_flags, self._set_flags, self._batch_count)
+        self._col_pos = layout[pmb.BodyFields.POSITION][0]
+        self._tick_data = self._io.read()
 
     def _layout_firmware(self) -> None:
         """Each firmware batch's robots (in the batch's order) and their world rows."""
@@ -867,83 +898,64 @@ class World:
                                if r.loop is None and r.controller in batch),
                               key=lambda r: r.firmware_slot)
             for precision, batch in self._firmware.items()}
-        self._firmware_rows = {
-            precision: _rows_selector([r.index for r in robots])
+        self._firmware_index = {
+            precision: np.array([r.index for r in robots], dtype=np.int64)
             for precision, robots in self._firmware_robots.items()}
 
     def _log_positions(self) -> None:
-        """Every robot's position into the log row (one batch read of pymunk's bodies)."""
-        if self._direct:
-            for r in self._robots:
-                self._log_pos[r.index] = r.body.position
-            return
-        buf = self._buf_pos
-        buf.clear()
-        pmb.get_space_bodies(self.space, pmb.BodyFields.POSITION, buf)
-        data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._pos_stride)
-        self._log_pos[:] = data[self._robot_rows, self._col_pos:self._col_pos + 2]
+        """Every robot's position into the log row, from this tick's read of pymunk's
+        bodies (nothing moves a body between that read and the controllers)."""
+        kernels.gather_positions(self._tick_data, self._robot_rows, self._col_pos,
+                                 self._log_pos)
 
     # --------------------------------------------------------------- one tick
 
     def _tick_once(self) -> None:
         k = self.tick
         br = self._ball_row
-        if self._direct:
-            # Few bodies: attribute access is cheaper than a batch round trip.
-            data = None
-            for r in self._robots:
-                b = r.body
-                vx, vy = b.velocity
-                self._angle[r.index] = b.angle
-                self._bodyv[r.index] = (vx, vy, b.angular_velocity)
-            if br >= 0:
-                v = self._ball_body.velocity  # type: ignore[union-attr]
-                self._ball_vel[0, 0] = v.x
-                self._ball_vel[0, 1] = v.y
-        else:
-            buf = self._buf_get
-            buf.clear()
-            pmb.get_space_bodies(self.space, self._get_flags, buf)
-            data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, self._stride)
-            if self._n:
-                kernels.gather_bodies(data, self._robot_rows, self._col_angle, self._col_vel,
-                                      self._col_w, self._angle, self._bodyv)
-            if br >= 0:
-                self._ball_vel[0, 0] = data[br, self._col_vel]
-                self._ball_vel[0, 1] = data[br, self._col_vel + 1]
-        due = self._scheduler.due(k)
-        if self._n and self._control in due:
-            self._run_controllers(k, self._compass_part in due)
-        for part in due:
-            callback = self._callbacks.get(part)
-            if callback is not None:
-                callback(self)
+        io = self._io
+        data = self._tick_data = io.read()
         if self._n:
-            kernels.wheel_traction_step(self._bodyv, self._angle, self._wheel, self._geom,
-                                        self._drive, self._voltage, self._slip, DT_S)
+            kernels.gather_bodies(data, self._robot_rows, self._col_angle, self._col_vel,
+                                  self._col_w, self._angle, self._bodyv)
         if br >= 0:
-            if self._any_ball_actuator():
+            self._ball_vel[0, 0] = data[br, self._col_vel]
+            self._ball_vel[0, 1] = data[br, self._col_vel + 1]
+        due = self._due_table[k % self._due_period] if self._due_table else self._scheduler.due(k)
+        if due:
+            if self._n and due[0] is self._control:
+                self._run_controllers(k, self._compass_part in due)
+            callbacks = self._callbacks
+            for part in due:
+                callback = callbacks.get(part)
+                if callback is not None:
+                    callback(self)
+            if self._io is not io:  # a callback added the ball: its layout from here on
+                io = self._io
+                data = self._tick_data = io.read()
+                br = self._ball_row
+                self._ball_vel[0] = data[br, self._col_vel:self._col_vel + 2]
+        traction = self._n > 0
+        if br >= 0 and self._actuators_armed:
+            self._actuators_armed = self._any_ball_actuator()
+            if self._actuators_armed:  # kickers and dribblers act after traction
+                if traction:
+                    kernels.wheel_traction_step(self._bodyv, self._angle, self._wheel,
+                                                self._drive, self._traction, self._voltage,
+                                                self._slip, DT_S)
+                    traction = False
                 self._ball_interactions(k)
-            bp = self.ball_params
-            kernels.ball_friction_step(self._ball_vel, self._ball_spin, bp.mu_slide,
-                                       bp.roll_decel_mps2, DT_S)
-        if data is None:
-            for r in self._robots:
-                vx, vy, w = self._bodyv[r.index].tolist()
-                r.body.velocity = (vx, vy)
-                r.body.angular_velocity = w
-            if br >= 0:
-                bv = self._ball_vel[0].tolist()
-                self._ball_body.velocity = (bv[0], bv[1])  # type: ignore[union-attr]
-                self._ball_body.angular_velocity = 0.0  # type: ignore[union-attr]
-        else:
-            out = self._set_array
-            kernels.scatter_bodies(data, self._col_vel, self._col_w, self._robot_rows,
-                                   self._bodyv, br, self._ball_vel, out, self._set_vel,
-                                   self._set_w)
-            self._buf_set.set_float_buf(out)
-            pmb.set_space_bodies(self.space, self._set_flags, self._buf_set)
-        self.space.step(DT_S)
+        bp = self.ball_params
+        kernels.advance_bodies(self._bodyv, self._angle, self._wheel, self._drive,
+                               self._traction, self._voltage, self._slip, traction,
+                               self._ball_vel, self._ball_spin, bp.mu_slide,
+                               bp.roll_decel_mps2, br >= 0, data, self._col_vel, self._col_w,
+                               self._robot_rows, br, io.out, self._set_vel, self._set_w,
+                               DT_S)
+        io.write()
+        io.step(DT_S)
+        if self._contacts:
+            self._record_contacts(k)
         self.clock.advance()
 
     def _any_ball_actuator(self) -> bool:
@@ -967,12 +979,12 @@ class World:
             compass = self._compass.sample(self._angle, current)
             compass_l = [wrap(c) for c in compass.tolist()]
         now_s = tick_time_s(k)
-        speeds_l = speeds.tolist()
-        gyro_l = gyro.tolist()
         logging = self.log_enabled
-        for r in self._robots:
-            if r.loop is None:
-                continue  # a firmware robot: stepped below, with its batch
+        python_robots = [r for r in self._robots if r.loop is not None]  # the others run
+        if python_robots:                                                # in their batch
+            speeds_l = speeds.tolist()
+            gyro_l = gyro.tolist()
+        for r in python_robots:
             i = r.index
             c = compass_l[i] if compass_l is not None else None
             sample = SensorSample(tuple(speeds_l[i]), gyro_l[i], c)
@@ -1004,45 +1016,46 @@ class World:
         Commands are written to the batch when set (:meth:`command`); a robot with
         faults or a lost radio takes the per-robot path of the Python robots (faults
         between its sensors and its controller, its link asked every period)."""
+        compass_due = compass is not None
+        if compass_due:
+            self._log_compass[:] = compass
+        for precision, batch in self._firmware.items():
+            robots = self._firmware_robots[precision]
+            rows = self._firmware_index[precision]
+            kernels.firmware_inputs(speeds, gyro, self._log_compass, compass_due, rows,
+                                    batch.wheel_mps, batch.gyro_rad_s, batch.compass_rad,
+                                    batch.has_wheels, batch.has_gyro, batch.has_compass,
+                                    batch.has_command, batch.commanded)
+            if self._firmware_special:
+                self._firmware_special_rows(k, batch, robots, speeds, gyro, compass)
+            batch.step()
+            kernels.firmware_outputs(rows, batch.voltages_v, batch.speeds_mps,
+                                     batch.log_heading_rad, batch.log_vx_mps, batch.log_vy_mps,
+                                     batch.log_command_heading_rad, self._voltage,
+                                     self._log_setp, self._log_misc, self.log_enabled)
+
+    def _firmware_special_rows(self, k: int, batch: FirmwareBatch, robots: list[_Robot],
+                               speeds: np.ndarray, gyro: np.ndarray,
+                               compass: list[float] | None) -> None:
+        """Firmware robots with faults or a lost radio: faults between their sensors and
+        controller (logged as received), their link asked for a command."""
         from sim2d.firmware import set_sample_row
 
         nw = self._nw
-        for precision, batch in self._firmware.items():
-            robots = self._firmware_robots[precision]
-            rows = self._firmware_rows[precision]
-            batch.wheel_mps[:, :nw] = speeds[rows]
-            batch.gyro_rad_s[:] = gyro[rows]
-            batch.has_wheels[:] = 1
-            batch.has_gyro[:] = 1
-            if compass is None:
-                batch.has_compass[:] = 0
-            else:
-                batch.compass_rad[:] = np.asarray(compass)[rows]
-                batch.has_compass[:] = 1
-            batch.has_command[:] = batch.commanded
-            for j, r in enumerate(robots):
-                if r.faults is None and not r.radio.lost:
-                    continue
-                i = r.index
-                if r.faults is not None:  # as the Python robots: faults between sensors
-                    sample = r.faults.sample(k, SensorSample(  # and controller, logged
-                        tuple(speeds[i].tolist()), float(gyro[i]),  # as received
-                        None if compass is None else compass[i]))
-                    set_sample_row(batch.samples, j, sample, nw)
-                    speeds[i], gyro[i] = sample.wheel_speeds_mps, sample.gyro_rad_s
-                    if compass is not None:
-                        compass[i] = sample.compass_rad
-                    r.faults.push_velocity(k, self._bodyv[i], r.body.mass, r.body.moment)
-                batch.has_command[j] = r.link.latest_command() is not None
-            batch.step()
-            self._voltage[rows] = batch.voltages_v[:, :nw]
-            if self.log_enabled:
-                self._log_setp[rows] = batch.speeds_mps[:, :nw]
-                misc = self._log_misc
-                misc[rows, 0] = batch.log_heading_rad
-                misc[rows, 1] = batch.log_vx_mps
-                misc[rows, 2] = batch.log_vy_mps
-                misc[rows, 3] = batch.log_command_heading_rad
+        for j, r in enumerate(robots):
+            if r.faults is None and not r.radio.lost:
+                continue
+            i = r.index
+            if r.faults is not None:  # as the Python robots: faults between sensors
+                sample = r.faults.sample(k, SensorSample(  # and controller, logged
+                    tuple(speeds[i].tolist()), float(gyro[i]),  # as received
+                    None if compass is None else compass[i]))
+                set_sample_row(batch.samples, j, sample, nw)
+                speeds[i], gyro[i] = sample.wheel_speeds_mps, sample.gyro_rad_s
+                if compass is not None:
+                    compass[i] = sample.compass_rad
+                r.faults.push_velocity(k, self._bodyv[i], r.body.mass, r.body.moment)
+            batch.has_command[j] = r.link.latest_command() is not None
 
     def _append_log(self, k: int, speeds: np.ndarray, gyro: np.ndarray,
                     compass: list[float] | None, current: np.ndarray) -> None:
@@ -1074,18 +1087,43 @@ class World:
                 self._events.append(Event(k, tick_time_s(k), "kick", r.name, "ball", kicked))
                 r.kick_speed_mps = 0.0
 
+    def _on_contact_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space,
+                          data: object) -> None:
+        """Note two shapes touching for the first time (pymunk's begin callback).
+
+        The contact becomes an event in :meth:`_record_contacts`, after the step,
+        when its impulse is known. Only first contacts reach Python; a contact that
+        lasts costs nothing per tick.
+        """
+        self._contacts.append(arbiter)
+
+    def _record_contacts(self, k: int) -> None:
+        """Every first contact of the step just taken whose total impulse reaches
+        ``_COLLISION_EVENT_MIN_IMPULSE_NS`` becomes a collision event at tick ``k``.
+
+        The order is the solver's (pymunk adds arbiters to the step's list in the
+        order it calls begin), and the impulse is the one the post-solve phase
+        reports (nothing changes an arbiter's accumulated impulses between the
+        solver and the next step), so the events are those a post-solve callback
+        would record.
+        """
+        t = tick_time_s(k)
+        names = self._names
+        for arbiter in self._contacts:
+            impulse = arbiter.total_impulse.length
+            if impulse < _COLLISION_EVENT_MIN_IMPULSE_NS:
+                continue
+            a, b = arbiter.shapes
+            na = names.get(a.body.id, "wall")
+            nb = names.get(b.body.id, "wall")
+            self._events.append(Event(k, t, "collision", na, nb, float(impulse)))
+        self._contacts.clear()
+
     def _on_post_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
-        """Record the first contact of two bodies as an event (pymunk callback)."""
-        if not arbiter.is_first_contact:
-            return
-        impulse = arbiter.total_impulse.length
-        if impulse < _COLLISION_EVENT_MIN_IMPULSE_NS:
-            return
-        a, b = arbiter.shapes
-        na = self._names.get(a.body.id, "wall")
-        nb = self._names.get(b.body.id, "wall")
-        k = self.tick
-        self._events.append(Event(k, tick_time_s(k), "collision", na, nb, float(impulse)))
+        """Snapshots written before contacts were read after the step name this
+        callback; :meth:`__setstate__` replaces it with :meth:`_on_contact_begin`."""
+        if arbiter.is_first_contact:
+            self._contacts.append(arbiter)
 
 
 __all__ = ["DT_S", "TEAMS", "SensorSuite", "World"]

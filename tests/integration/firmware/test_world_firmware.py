@@ -186,3 +186,20 @@ def test_rate_commands_on_the_float32_firmware_follow_the_python_run():
         diff = np.abs(a.theta_unwrapped_rad - b.theta_unwrapped_rad)
         assert diff[ends].max() < 3e-3, (i, diff[ends])
         assert diff.max() < 0.03, i
+
+
+def test_a_match_on_the_firmware_is_the_match_on_the_python_controllers():
+    """The match runner's default (firmware, double build) plays the Python match bit
+    for bit: score, statistics, every referee and kick event."""
+    from experiments.match import MatchConfig, run_match
+
+    assert MatchConfig().controller_runs_on == "firmware"
+    docs = []
+    for runs_on in ("firmware", "python"):
+        result = run_match(MatchConfig(duration_s=4.0, seed=4, blue_mode="fusion",
+                                       yellow_mode="kalman", controller_runs_on=runs_on))
+        doc = result.to_json()
+        doc.pop("wall_time_s")
+        docs.append(doc)
+    assert docs[0]["events"] and docs[0]["sim_time_s"] >= 4.0
+    assert docs[0] == docs[1]
