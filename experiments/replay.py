@@ -192,6 +192,120 @@ def read_log(path: str | Path) -> Iterator[FrameRecord]:
 # ----------------------------------------------------------------------- video
 
 
+HEADER_FONT = cv2.FONT_HERSHEY_SIMPLEX
+"""Font of the header line."""
+HEADER_MARGIN_PX = 8
+"""Space left and right of the header line, and least gap between two labels, px."""
+
+
+@dataclass(frozen=True, slots=True)
+class HeaderLabel:
+    """One label of the header line, in the forms it may take.
+
+    Attributes:
+        variants: its texts from the fullest to the shortest; an empty last text means the
+            label may be left out when the line is too narrow.
+        rank: importance, 0 the most important; the least important labels are shortened
+            (and then left out) first.
+        right: drawn at the right end of the line (else after the labels before it).
+        scale: font scale (:data:`HEADER_FONT`).
+        color_bgr: text colour.
+    """
+
+    variants: tuple[str, ...]
+    rank: int
+    right: bool = False
+    scale: float = 0.5
+    color_bgr: tuple[int, int, int] = _TEXT
+
+
+@dataclass(frozen=True, slots=True)
+class PlacedLabel:
+    """A header label as drawn: its text, left edge and width (px), and its style."""
+
+    text: str
+    x_px: int
+    width_px: int
+    scale: float
+    color_bgr: tuple[int, int, int]
+
+
+def header_labels(record: FrameRecord, title: str = "") -> tuple[HeaderLabel, ...]:
+    """The header of one frame: score, stage and command, match time, time left, title.
+
+    Most important first: the score, the time left in the half, the stage and command,
+    the title, and last the match time (the video's own clock shows it).
+    """
+    minutes, seconds = divmod(max(0.0, record.time_left_s), 60.0)
+    clock = f"{int(minutes)}:{int(seconds):02d}"
+    stage = record.stage.replace("NORMAL_", "")
+    labels = [
+        HeaderLabel((f"BLUE {record.blue_goals} : {record.yellow_goals} YELLOW",
+                     f"B {record.blue_goals}:{record.yellow_goals} Y"), rank=0),
+        HeaderLabel((f"{stage}  {record.command}", record.command, ""), rank=2),
+        HeaderLabel((f"t {record.t_s:6.1f} s", ""), rank=4),
+        HeaderLabel((f"left {clock}", clock), rank=1),
+    ]
+    if title:
+        parts = title.split("   ")
+        shorter = tuple("   ".join(parts[k:]) for k in range(1, len(parts)))
+        labels.append(HeaderLabel((title, *shorter, ""), rank=3, right=True, scale=0.45,
+                                  color_bgr=(180, 180, 180)))
+    return tuple(labels)
+
+
+def _text_width_px(text: str, scale: float) -> int:
+    return cv2.getTextSize(text, HEADER_FONT, scale, 1)[0][0] if text else 0
+
+
+def header_layout(labels: tuple[HeaderLabel, ...], width_px: int) -> tuple[PlacedLabel, ...]:
+    """The labels placed on a line ``width_px`` wide so that no two overlap.
+
+    Left labels run from :data:`HEADER_MARGIN_PX` in order, separated by a gap of at
+    least the margin (three spaces' width when there is room); right labels end
+    :data:`HEADER_MARGIN_PX` from the right edge. While the line does not fit (widths
+    measured with ``cv2.getTextSize``), the least important label that has a shorter,
+    non-empty form takes it; when none has, the least important label that may be left
+    out is. The most important label is kept in its shortest form whatever the width.
+    """
+    choice = [0] * len(labels)
+
+    def widths() -> list[int]:
+        return [_text_width_px(lab.variants[c], lab.scale) for lab, c in zip(labels, choice,
+                                                                          strict=True)]
+
+    gap = max(HEADER_MARGIN_PX, _text_width_px("   ", 0.5))
+
+    def needed(w: list[int], gap_px: int) -> int:
+        shown = [x for x in w if x > 0]
+        return 2 * HEADER_MARGIN_PX + sum(shown) + gap_px * max(0, len(shown) - 1)
+
+    by_rank = sorted(range(len(labels)), key=lambda i: -labels[i].rank)
+    while needed(widths(), HEADER_MARGIN_PX) > width_px:
+        shorter = [i for i in by_rank if choice[i] + 1 < len(labels[i].variants)]
+        kept = [i for i in shorter if labels[i].variants[choice[i] + 1]]
+        if not shorter:
+            break
+        choice[(kept or shorter)[0]] += 1
+    w = widths()
+    if needed(w, gap) > width_px:
+        gap = HEADER_MARGIN_PX
+    placed = []
+    x = HEADER_MARGIN_PX
+    for lab, c, wi in zip(labels, choice, w, strict=True):
+        if wi == 0 or lab.right:
+            continue
+        placed.append(PlacedLabel(lab.variants[c], x, wi, lab.scale, lab.color_bgr))
+        x += wi + gap
+    x = width_px - HEADER_MARGIN_PX
+    for lab, c, wi in reversed(list(zip(labels, choice, w, strict=True))):
+        if wi == 0 or not lab.right:
+            continue
+        placed.append(PlacedLabel(lab.variants[c], x - wi, wi, lab.scale, lab.color_bgr))
+        x -= wi + gap
+    return tuple(placed)
+
+
 class TopView:
     """Draws schematic top views of a field: background once, then frames.
 
@@ -268,7 +382,7 @@ class TopView:
             pts = np.array(trail, np.int32).reshape(-1, 1, 2)
             cv2.polylines(img, [pts], False, tuple(int(0.6 * c) for c in colour), 1, cv2.LINE_AA)
         rr = max(3, round(ROBOT_RADIUS_M * s))
-        font = cv2.FONT_HERSHEY_SIMPLEX
+        font = HEADER_FONT
         for r in record.robots:
             colour = TEAM_COLORS_BGR.get(r.team, _TEXT)
             c = self._px(r.x_m, r.y_m)
@@ -284,16 +398,10 @@ class TopView:
         if record.ball is not None:
             cv2.circle(img, self._px(record.ball.x_m, record.ball.y_m),
                        max(3, round(BALL_DRAW_RADIUS_M * s)), _BALL, -1, cv2.LINE_AA)
-        minutes, seconds = divmod(max(0.0, record.time_left_s), 60.0)
-        text = (f"BLUE {record.blue_goals} : {record.yellow_goals} YELLOW   "
-                f"{record.stage.replace('NORMAL_', '')}  {record.command}   "
-                f"t {record.t_s:6.1f} s  left {int(minutes)}:{int(seconds):02d}")
-        cv2.putText(img, text, (8, int(0.65 * self.header_px)), font, 0.5, _TEXT, 1,
-                    cv2.LINE_AA)
-        if title:
-            (tw, _), _ = cv2.getTextSize(title, font, 0.45, 1)
-            cv2.putText(img, title, (self.width_px - tw - 8, int(0.65 * self.header_px)), font,
-                        0.45, (180, 180, 180), 1, cv2.LINE_AA)
+        y = int(0.65 * self.header_px)
+        for label in header_layout(header_labels(record, title), self.width_px):
+            cv2.putText(img, label.text, (label.x_px, y), HEADER_FONT, label.scale,
+                        label.color_bgr, 1, cv2.LINE_AA)
         return img
 
     def _trail(self, key: tuple[str, int] | str) -> deque[tuple[int, int]]:
@@ -395,9 +503,13 @@ __all__ = [
     "BallRecord",
     "FrameLog",
     "FrameRecord",
+    "HeaderLabel",
     "MatchVideo",
+    "PlacedLabel",
     "RobotRecord",
     "TopView",
+    "header_labels",
+    "header_layout",
     "read_log",
     "render_log",
 ]

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from experiments.outputs import OutputSet
+from experiments.scene_catalog import SCENE_CATALOG
 from robot_ctrl import MotionCommand
 from sim2d import Field, World
 from sim2d.camera import CameraParams, CameraRecorder
@@ -127,18 +128,18 @@ def _drift(seed: int) -> World:
     return w
 
 
-SCENES: dict[str, Scene] = {s.name: s for s in (
-    Scene("demo", "four robots moving and turning, a rolling ball", 4.0, _demo),
-    Scene("corners", "nine robots at the corners, edges and centre, turning once", 4.0, _corners),
-    Scene("sixteen", "all sixteen pattern IDs, each turning once", 4.0, _sixteen),
-    Scene("rotation", "one robot turning 360° in place (Experiment 1)", 4.0, _rotation),
-    Scene("straight", "one robot driving forward at 0.05 m/s (Experiment 2)", 10.0, _straight),
-    Scene("empty", "the empty lab floor", 1.0, _empty),
-    Scene("turns", "blue 3 standing, then turning 90° four times (cumulative 90–360°), "
-          "two distractors", 10.2, _turns),
-    Scene("drift", "blue 0, encoder only, driving forward at 0.4 m/s (a short, fast "
-          "Experiment 2)", 4.0, _drift),
-)}
+_BUILDERS: dict[str, Callable[[int], World]] = {
+    "demo": _demo, "corners": _corners, "sixteen": _sixteen, "rotation": _rotation,
+    "straight": _straight, "empty": _empty, "turns": _turns, "drift": _drift,
+}
+if _BUILDERS.keys() != SCENE_CATALOG.keys():
+    raise ImportError("experiments.scenes: the builders and experiments.scene_catalog "
+                      f"disagree: {sorted(_BUILDERS.keys() ^ SCENE_CATALOG.keys())}")
+
+SCENES: dict[str, Scene] = {
+    name: Scene(name, description, seconds, _BUILDERS[name])
+    for name, (description, seconds) in SCENE_CATALOG.items()
+}
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ Modules, in the order data flows through them:
   :mod:`~vision.color_autocal` (a profile fitted to one frame), :mod:`~vision.color_lut`;
 * detection: :mod:`~vision.blobs` → :mod:`~vision.detect`, in the stage list of
   :mod:`~vision.pipeline`; :mod:`~vision.types` holds what the stages hand on;
+  :mod:`~vision.rejects` says what they left out and why, :mod:`~vision.draw` draws it
+  all for a person to check;
 * over time: :mod:`~vision.tracker` (one filter per robot), :mod:`~vision.track`
   (a whole video through pipeline and tracker);
 * files and checks: :mod:`~vision.io` (video, pose and truth CSV),

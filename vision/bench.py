@@ -1,10 +1,17 @@
-"""Throughput of the detection pipeline on one core (behind ``smallsize bench vision``)."""
+"""Throughput of the detection pipeline on one core (behind ``smallsize bench vision``).
+
+:func:`bench_vision` measures the benchmark scene; :func:`bench_series` measures frames
+of several sizes and contents, each with its own same-run reference: one BGR→HSV
+``cv2.cvtColor`` pass over the same frames, so that a figure can be compared across
+machines as ``ratio_to_cvtcolor`` (pipeline time / one conversion).
+"""
 
 from __future__ import annotations
 
 import statistics
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -61,3 +68,57 @@ def bench_vision(frames: list[np.ndarray], calibration: CameraCalibration | None
     return {"fps_points": 1.0 / t_points,
             "fps_frame": 1.0 / t_frame if t_frame == t_frame else float("nan"),
             "ratio_to_cvtcolor": t_points / t_hsv}
+
+
+def _to_hsv(frame_bgr: np.ndarray) -> np.ndarray:
+    return cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
+
+
+@dataclass(frozen=True, slots=True)
+class SeriesCase:
+    """One point of a scaling series: a label and the frames (BGR, one size) to time.
+
+    Attributes:
+        label: what varies ("1024x768", "22 robots", ...).
+        frames: the frames, all the calibration's size.
+        calibration: the camera that saw them (None: pixels only).
+        robots: robots in view (for the report).
+    """
+
+    label: str
+    frames: tuple[np.ndarray, ...]
+    calibration: CameraCalibration | None
+    robots: int
+
+
+def bench_series(cases: list[SeriesCase], profile: ColorProfile | None = None,
+                 repeats: int = 7, min_seconds: float = 0.2) -> list[dict[str, object]]:
+    """Per case: ``fps`` of the pipeline ("points" mode, one OpenCV thread),
+    ``fps_cvtcolor`` of one BGR→HSV conversion of the same frames and
+    ``ratio_to_cvtcolor``, the median over ``repeats`` of pipeline time / conversion
+    time, each pair measured back to back (runs of at least ``min_seconds``; the rates
+    are medians too). ``profile`` None: calibrated from each case's
+    first frame, outside the timing."""
+    from vision.color_autocal import auto_calibrate
+
+    previous = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    out: list[dict[str, object]] = []
+    try:
+        for case in cases:
+            frames = list(case.frames)
+            colors = profile if profile is not None else auto_calibrate(frames[0])
+            pipe = VisionPipeline(case.calibration, colors, undistort="points")
+            t_pipe, t_hsv, ratios = [], [], []
+            for _ in range(repeats):  # interleaved: a busy machine slows both alike
+                t_pipe.append(_seconds_per_frame(pipe.process, frames, 1, min_seconds))
+                t_hsv.append(_seconds_per_frame(_to_hsv, frames, 1, min_seconds))
+                ratios.append(t_pipe[-1] / t_hsv[-1])
+            h, w = frames[0].shape[:2]
+            out.append({"label": case.label, "width_px": w, "height_px": h,
+                        "robots": case.robots, "fps": 1.0 / statistics.median(t_pipe),
+                        "fps_cvtcolor": 1.0 / statistics.median(t_hsv),
+                        "ratio_to_cvtcolor": statistics.median(ratios)})
+    finally:
+        cv2.setNumThreads(previous)
+    return out

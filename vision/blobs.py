@@ -40,7 +40,7 @@ import numpy as np
 
 from vision.calibration import CameraCalibration
 from vision.colors import COLOR_NAMES, ColorMasks
-from vision.types import Blob
+from vision.types import Blob, Rejection
 
 TEAM_INDICES = (COLOR_NAMES.index("blue"), COLOR_NAMES.index("yellow"))
 _WINDOW_MARGIN_PX = 1.5
@@ -244,8 +244,13 @@ def _split_region(roi: np.ndarray, classes: int) -> tuple[np.ndarray, np.ndarray
     return np.concatenate(boxes), np.concatenate(colors)
 
 
-def find_blobs(frame_bgr: np.ndarray, masks: ColorMasks, size: SizeFilter) -> BlobSet:
-    """Blobs of every colour class with sub-pixel centroids (method in the module docstring)."""
+def find_blobs(frame_bgr: np.ndarray, masks: ColorMasks, size: SizeFilter,
+               rejected: list[Rejection] | None = None) -> BlobSet:
+    """Blobs of every colour class with sub-pixel centroids (method in the module docstring).
+
+    When ``rejected`` is a list, the regions that reached the sub-pixel step and failed a
+    filter are appended to it (:func:`blob_rejections`); the result does not change.
+    """
     max_side = 2.0 * math.sqrt(size.max_area_px / math.pi) * math.sqrt(size.max_aspect) + 2.0
     bits = masks.bits
     box, color = _regions(bits, max_side)
@@ -273,7 +278,30 @@ def find_blobs(frame_bgr: np.ndarray, masks: ColorMasks, size: SizeFilter) -> Bl
     keep = ((area >= size.min_area_px) & (area <= size.max_area_px)
             & (np.maximum(bw, bh) <= size.max_aspect * np.minimum(bw, bh))
             & (area >= size.min_fill * bw * bh))
+    if rejected is not None:
+        rejected.extend(blob_rejections(color, x, y, area, bw, bh, size, ~keep))
     return BlobSet(color[keep], x[keep], y[keep], area[keep], bw[keep], bh[keep])
+
+
+def blob_rejections(color: np.ndarray, x: np.ndarray, y: np.ndarray, area: np.ndarray,
+                    bw: np.ndarray, bh: np.ndarray, size: SizeFilter,
+                    dropped: np.ndarray) -> list[Rejection]:
+    """Why each ``dropped`` region failed :func:`find_blobs`'s filters (the first that
+    failed, in the order: area below, area above, aspect, fill)."""
+    out = []
+    for i in np.flatnonzero(dropped).tolist():
+        if area[i] < size.min_area_px:
+            reason = f"too small ({area[i]:.0f} < {size.min_area_px:.0f} px)"
+        elif area[i] > size.max_area_px:
+            reason = f"too large ({area[i]:.0f} > {size.max_area_px:.0f} px)"
+        elif max(bw[i], bh[i]) > size.max_aspect * min(bw[i], bh[i]):
+            reason = "elongated"
+        else:
+            reason = "not a disc (fill)"
+        out.append(Rejection("blob", reason, float(x[i]), float(y[i]),
+                             math.sqrt(max(float(area[i]), 1.0) / math.pi),
+                             COLOR_NAMES[int(color[i])]))
+    return out
 
 
 _FRINGE_FRACTION = 1.0 / 3.0

@@ -313,7 +313,12 @@ def _suppress_false_dots(planes: tuple[np.ndarray, np.ndarray, np.ndarray], rng:
 
     def false_dots(r: HsvRange) -> int:
         mask = cv2.bitwise_and(_mask(planes, r), outside)
-        _, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        # Components lie inside the box of the mask's pixels: label only that box.
+        x, y, w, h = cv2.boundingRect(mask)
+        if w * h < min_area:
+            return 0
+        _, _, stats, _ = cv2.connectedComponentsWithStats(mask[y:y + h, x:x + w],
+                                                          connectivity=8)
         return int(np.count_nonzero(stats[1:, cv2.CC_STAT_AREA] >= min_area))
 
     def kept(r: HsvRange) -> int:

@@ -9,9 +9,9 @@ faithful, readable threshold (SSL-Vision's YUV boxes work too, but are harder
 to set by hand).
 
 Classification (:func:`classify`) decides exactly as the boxes do, through one
-table lookup per pixel (:mod:`vision.color_lut`, built once per profile); the
-result (:class:`ColorMasks`) holds one bit per class per pixel and gives each
-class's uint8 0/255 mask.
+table lookup per pixel and HSV channel (:mod:`vision.color_lut`); the result
+(:class:`ColorMasks`) holds one bit per class per pixel and gives each class's uint8
+0/255 mask.
 
 A profile is written by hand, loaded from its YAML file (:meth:`ColorProfile.load`)
 or fitted to one frame by :func:`vision.color_autocal.auto_calibrate`.
@@ -26,7 +26,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from vision.color_lut import build_lut, lookup
+from vision.color_lut import channel_tables, classify_bits
 from vision.errors import InputError
 from vision.filestorage import StorageReader, open_for_writing
 
@@ -217,23 +217,22 @@ def check_bgr(frame_bgr: np.ndarray) -> None:
 
 
 @functools.lru_cache(maxsize=16)
-def _lut(profile: ColorProfile) -> np.ndarray:
-    """The profile's classes for every BGR colour (built once per profile, ≈ 0.1 s)."""
+def _tables(profile: ColorProfile) -> np.ndarray:
+    """The profile's per-channel class tables (:func:`vision.color_lut.channel_tables`)."""
     boxes = []
     for color in COLOR_NAMES:
         r = profile.range_of(color)
         boxes.append((r.h_min, r.h_max, r.s_min, r.s_max, r.v_min, r.v_max))
-    return build_lut(tuple(boxes))
+    tables = channel_tables(tuple(boxes))
+    tables.flags.writeable = False
+    return tables
 
 
 def classify(frame_bgr: np.ndarray, profile: ColorProfile) -> ColorMasks:
     """Classes of every pixel: bit i where the pixel's HSV lies in class i's box.
 
-    Exactly the boxes' decision, computed by one table lookup per pixel
-    (:mod:`vision.color_lut`), the way SSL-Vision thresholds through a LUT.
+    Exactly the boxes' decision, computed as the AND of one table lookup per HSV channel
+    (:mod:`vision.color_lut`), the way SSL-Vision's CMVision thresholds.
     """
     check_bgr(frame_bgr)
-    frame = np.ascontiguousarray(frame_bgr)
-    bits = np.empty(frame.shape[:2], np.uint8)
-    lookup(frame, _lut(profile), bits)
-    return ColorMasks(bits)
+    return ColorMasks(classify_bits(np.ascontiguousarray(frame_bgr), _tables(profile)))

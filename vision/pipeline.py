@@ -23,8 +23,9 @@ frame is remapped first (what the paper did), blobs are found in the
 undistorted image and back-projected without distortion. Either way every
 reported pixel coordinate is one of the captured (distorted) image.
 
-Drawing (:func:`draw_detections`) is separate and never feeds back into
-processing.
+What each stage left out, and why, is reported when asked
+(``process(..., rejected=[])``, :mod:`vision.rejects`). Drawing (:mod:`vision.draw`) is
+separate and never feeds back into processing.
 """
 
 from __future__ import annotations
@@ -51,7 +52,8 @@ from vision.detect import (
 from vision.errors import FrameError
 from vision.field import Field
 from vision.pattern import CENTER_DOT_RADIUS_M, CORNER_DOT_RADIUS_M
-from vision.types import BallDetection, FrameDetections, RobotDetection
+from vision.rejects import ball_rejections, off_field_rejections, robot_rejections
+from vision.types import BallDetection, FrameDetections, Rejection, RobotDetection
 
 UNDISTORT_MODES = ("points", "frame")
 
@@ -117,9 +119,12 @@ class VisionPipeline:
         self._size = (_size_filter(calibration, self.robot_height_m)
                       if calibration is not None else None)
 
-    def process(self, frame_bgr: np.ndarray, frame_index: int = 0,
-                t_s: float = 0.0) -> FrameDetections:
+    def process(self, frame_bgr: np.ndarray, frame_index: int = 0, t_s: float = 0.0, *,
+                rejected: list[Rejection] | None = None) -> FrameDetections:
         """Detections in one frame (BGR uint8, the calibration's size).
+
+        When ``rejected`` is a list, what each stage left out is appended to it, with
+        the reason (:mod:`vision.rejects`); the detections are the same either way.
 
         Raises:
             vision.errors.FrameError: not an H × W × 3 uint8 image of at least 2 × 2 px.
@@ -138,12 +143,24 @@ class VisionPipeline:
 
         image = self._undistorted(frame_bgr)                        # 0. undistort (optional)
         masks = classify(image, self.profile)                       # 1. colours
-        blobs = self._on_marker_plane(find_blobs(image, masks, size))  # 2. blobs (→ plane)
+        blobs = self._on_marker_plane(find_blobs(image, masks, size, rejected))  # 2. blobs
         robots = detect_robots(blobs, cal, h, self.pattern)         # 3. robots
         balls = detect_balls(blobs, robots, cal, h, self.pattern)   # 4. balls
-        robots, balls, off_robots, off_balls = self._on_field(image, robots, balls)  # 5.
-        return FrameDetections(int(frame_index), float(t_s), robots, balls, blobs.to_blobs(),
-                               off_robots, off_balls)
+        on_field = self._on_field(image, robots, balls)             # 5. off the field
+        if rejected is not None:
+            rejected.extend(self._rejections(blobs, robots, balls, on_field))
+        robots_in, balls_in, off_robots, off_balls = on_field
+        return FrameDetections(int(frame_index), float(t_s), robots_in, balls_in,
+                               blobs.to_blobs(), off_robots, off_balls)
+
+    def _rejections(self, blobs: BlobSet, robots: tuple[RobotDetection, ...],
+                    balls: tuple[BallDetection, ...], on_field: tuple[
+                        tuple[RobotDetection, ...], tuple[BallDetection, ...], int, int]
+                    ) -> list[Rejection]:
+        """What stages 3–5 left out (:mod:`vision.rejects`)."""
+        return (robot_rejections(blobs, robots, self.calibration, self.pattern)
+                + ball_rejections(blobs, robots, balls)
+                + off_field_rejections(robots, on_field[0], balls, on_field[1]))
 
     def _on_field(self, image: np.ndarray, robots: tuple[RobotDetection, ...],
                   balls: tuple[BallDetection, ...]) -> tuple[
@@ -192,36 +209,11 @@ def check_frame(frame_bgr: np.ndarray) -> None:
                          f"at most {MAX_IMAGE_SIDE_PX} px a side)")
 
 
-_DRAW_COLORS = {"blue": (255, 80, 0), "yellow": (0, 230, 255), "pink": (200, 60, 255),
-                "green": (60, 220, 60), "orange": (0, 140, 255)}
-
-
 def draw_detections(frame_bgr: np.ndarray, detections: FrameDetections,
                     calibration: CameraCalibration | None = None,
                     robot_height_m: float = 0.14) -> np.ndarray:
-    """A copy of the frame with blobs, robots (team and id; heading when a calibration is
-    given) and balls drawn on it."""
-    check_bgr(frame_bgr)
-    out = frame_bgr.copy()
-    scale = max(1.0, min(out.shape[:2]) / 580.0)
-    for b in detections.blobs:
-        r = max(2, round(math.sqrt(b.area_px / math.pi)))
-        cv2.circle(out, (round(b.pixel_x), round(b.pixel_y)), r + 1, _DRAW_COLORS[b.color], 1,
-                   cv2.LINE_AA)
-    for r in detections.robots:
-        c = (round(r.pixel_x), round(r.pixel_y))
-        rad = round(14 * scale)
-        cv2.circle(out, c, rad, (255, 255, 255), 1, cv2.LINE_AA)
-        label = f"{r.team[0].upper()}{'?' if r.robot_id is None else r.robot_id}"
-        cv2.putText(out, label, (c[0] + rad, c[1] - rad), cv2.FONT_HERSHEY_SIMPLEX,
-                    0.4 * scale, (255, 255, 255), 1, cv2.LINE_AA)
-        if calibration is not None and r.theta_rad is not None and r.x_m is not None \
-                and r.y_m is not None:
-            tip = calibration.project(np.array([[r.x_m + 0.09 * math.cos(r.theta_rad),
-                                                 r.y_m + 0.09 * math.sin(r.theta_rad),
-                                                 robot_height_m]]))[0]
-            cv2.line(out, c, (round(tip[0]), round(tip[1])), (255, 255, 255), 1, cv2.LINE_AA)
-    for b in detections.balls:
-        cv2.circle(out, (round(b.pixel_x), round(b.pixel_y)), round(6 * scale), (0, 0, 255), 1,
-                   cv2.LINE_AA)
-    return out
+    """A copy of the frame with blobs, robots and balls drawn on it
+    (:func:`vision.draw.draw_overlay` without rejections)."""
+    from vision.draw import draw_overlay
+
+    return draw_overlay(frame_bgr, detections, (), calibration, robot_height_m)

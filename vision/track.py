@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import queue
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -33,10 +33,14 @@ from vision.errors import MissingInputError
 from vision.field import Field
 from vision.io import MediaCounts, MediaError, PoseRow, VideoReader
 from vision.tracker import RobotTracker
-from vision.types import TrackedRobot
+from vision.types import FrameDetections, Rejection, TrackedRobot
 
 if TYPE_CHECKING:
     from vision.pipeline import VisionPipeline
+
+FrameHook = Callable[[np.ndarray, FrameDetections, tuple[Rejection, ...]], None]
+"""What :func:`track_video` may call with each frame: the image (BGR), its detections and
+the pipeline's rejections."""
 
 MAX_BAD_SHARE = 0.01
 """Largest share of a video's frames that may be skipped or suspect (1 %) before the video
@@ -76,11 +80,12 @@ class VideoTracking:
     """
 
     def __init__(self, reader: VideoReader, pipeline: VisionPipeline, tracker: RobotTracker,
-                 prefetch: bool) -> None:
+                 prefetch: bool, on_frame: FrameHook | None = None) -> None:
         self._reader = reader
         self._pipeline = pipeline
         self._tracker = tracker
         self._prefetch = prefetch
+        self._on_frame = on_frame
         self._started = False
         self.video = reader.path
         self.fps = reader.fps
@@ -135,14 +140,21 @@ class VideoTracking:
         frames = _prefetched(self._reader) if self._prefetch else iter(self._reader)
         for frame_index, t_s, image in frames:
             self.frames += 1
-            detections = self._pipeline.process(image, frame_index=frame_index, t_s=t_s)
+            if self._on_frame is None:
+                detections = self._pipeline.process(image, frame_index=frame_index, t_s=t_s)
+            else:
+                rejected: list[Rejection] = []
+                detections = self._pipeline.process(image, frame_index=frame_index, t_s=t_s,
+                                                    rejected=rejected)
+                self._on_frame(image, detections, tuple(rejected))
             yield TrackedFrame(frame_index, t_s, tuple(self._tracker.update(detections)))
 
 
 def track_video(video_path: str | Path, calibration_path: str | Path, *,
                 colors: str | Path | None = None, robot_height_m: float = 0.14,
                 undistort: str = "points", timeout_s: float = 0.5,
-                prefetch: bool = False, field: Field | None = None) -> VideoTracking:
+                prefetch: bool = False, field: Field | None = None,
+                on_frame: FrameHook | None = None) -> VideoTracking:
     """Open a video for tracking with :class:`vision.pipeline.VisionPipeline` and
     :class:`vision.tracker.RobotTracker`; iterate the result for the tracked frames.
 
@@ -160,6 +172,9 @@ def track_video(video_path: str | Path, calibration_path: str | Path, *,
             (FFmpeg releases the GIL) overlaps detection; the frames are the same.
         field: the field whose walls bound the detections when the calibration names
             none (:class:`vision.pipeline.VisionPipeline`).
+        on_frame: called with each frame, its detections and what the pipeline left
+            out (:mod:`vision.rejects`), before the tracker sees it (e.g. to draw an
+            overlay, :func:`vision.draw.draw_overlay`); the tracking is the same.
 
     The files are read in this order, and the first problem raises (its message
     names the file): calibration, video, their sizes, colour profile.
@@ -188,7 +203,7 @@ def track_video(video_path: str | Path, calibration_path: str | Path, *,
     pipeline = VisionPipeline(calibration, profile=profile, robot_height_m=robot_height_m,
                               undistort=undistort, **extra)
     tracker = RobotTracker(frame_period_s=1.0 / reader.fps, timeout_s=timeout_s)
-    return VideoTracking(reader, pipeline, tracker, prefetch)
+    return VideoTracking(reader, pipeline, tracker, prefetch, on_frame)
 
 
 def _prefetched(frames: Iterable[tuple[int, float, np.ndarray]],

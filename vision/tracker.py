@@ -5,7 +5,8 @@ State of each robot (world frame of DESIGN.md §3, marker plane)::
     x = [x, y, vx, vy, θ, ω]ᵀ      (m, m, m/s, m/s, rad unwrapped, rad/s)
 
 Constant-velocity model with white, piecewise-constant accelerations (the
-model of filterpy's ``Q_discrete_white_noise``), per axis pair (p, v)::
+model of filterpy's ``Q_discrete_white_noise``), per axis pair (p, v), filtered by
+:class:`LinearKalman`::
 
     x[k+1] = F x[k] + w,    F_axis = [[1, dt], [0, 1]],
     Q_axis = σa² [[dt⁴/4, dt³/2], [dt³/2, dt²]]
@@ -45,8 +46,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from filterpy.common import Q_discrete_white_noise
-from filterpy.kalman import KalmanFilter
 
 from robot_ctrl.angles import wrap
 from vision.pattern import ID_TABLE
@@ -120,6 +119,78 @@ class TrackerConfig:
                              f"{self.recovered_confidence_scale!r}")
 
 
+# ------------------------------------------------------------------ the filter
+#
+# filterpy's ``KalmanFilter`` arithmetic with numpy only: importing ``filterpy.kalman``
+# imports ``scipy.stats``, which alone took about a second of every start-up.
+
+class LinearKalman:
+    """A linear Kalman filter with state ``x`` (n × 1) and covariance ``P`` (n × n)::
+
+        predict(F, Q):   x ← F x,                 P ← F P Fᵀ + Q
+        update(z):       y = z − H x               (innovation)
+                         S = H P Hᵀ + R,  K = P Hᵀ S⁻¹
+                         x ← x + K y
+                         P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ   (Joseph form: symmetric
+                                                                and positive for any K)
+
+    Every product is taken in filterpy's ``KalmanFilter`` order (``dot(dot(F, P), F.T)``,
+    ``PHT = dot(P, H.T)``, ``S⁻¹`` by ``numpy.linalg.inv``), so it gives filterpy's
+    floats bit for bit (a test runs both).
+
+    Args:
+        x: initial state, (n, 1).
+        P: initial covariance, (n, n).
+        H: measurement matrix, (m, n).
+        R: measurement noise covariance, (m, m).
+    """
+
+    __slots__ = ("H", "P", "R", "_eye", "x")
+
+    def __init__(self, x: np.ndarray, P: np.ndarray, H: np.ndarray, R: np.ndarray) -> None:
+        self.x = np.asarray(x, dtype=np.float64)
+        self.P = np.asarray(P, dtype=np.float64)
+        self.H = np.asarray(H, dtype=np.float64)
+        self.R = np.asarray(R, dtype=np.float64)
+        n = self.x.shape[0]
+        if self.x.shape != (n, 1) or self.P.shape != (n, n) or self.H.shape[1] != n or \
+                self.R.shape != (self.H.shape[0], self.H.shape[0]):
+            raise ValueError(f"LinearKalman: inconsistent shapes x {self.x.shape}, "
+                             f"P {self.P.shape}, H {self.H.shape}, R {self.R.shape}")
+        self._eye = np.eye(n)
+
+    def predict(self, F: np.ndarray, Q: np.ndarray) -> None:
+        """One step of the model ``x[k+1] = F x[k] + w``, ``w ~ N(0, Q)``."""
+        # x = Fx
+        self.x = np.dot(F, self.x)
+        # P = FPF' + Q  (filterpy scales FPF' by its fading factor α² = 1: the same floats)
+        self.P = np.dot(np.dot(F, self.P), F.T) + Q
+
+    def update(self, z: np.ndarray) -> None:
+        """Fuse a measurement ``z`` (m × 1) of ``H x`` with noise ``R``."""
+        H, R = self.H, self.R
+        # y = z - Hx
+        y = z - np.dot(H, self.x)
+        PHT = np.dot(self.P, H.T)
+        # S = HPH' + R, K = PH'S^-1
+        S = np.dot(H, PHT) + R
+        K = np.dot(PHT, np.linalg.inv(S))
+        # x = x + Ky
+        self.x = self.x + np.dot(K, y)
+        # P = (I-KH)P(I-KH)' + KRK'  (Joseph form)
+        I_KH = self._eye - np.dot(K, H)
+        self.P = np.dot(np.dot(I_KH, self.P), I_KH.T) + np.dot(np.dot(K, R), K.T)
+
+
+def white_acceleration_q(dt_s: float, var: float) -> np.ndarray:
+    """``var · [[dt⁴/4, dt³/2], [dt³/2, dt²]]``: the noise of a (position, rate) pair
+    under piecewise-constant white acceleration of variance ``var`` over ``dt_s``
+    (filterpy's ``Q_discrete_white_noise(dim=2)``, the same floats)."""
+    dt = dt_s
+    return np.array([[.25 * dt ** 4, .5 * dt ** 3],
+                     [.5 * dt ** 3, dt ** 2]]) * var
+
+
 # ---------------------------------------------------------------- pure math
 
 
@@ -134,8 +205,8 @@ def constant_velocity_model(dt_s: float, accel_sigma_mps2: float,
     F = np.eye(_DIM_X)
     F[0, 2] = F[1, 3] = F[4, 5] = dt_s
     Q = np.zeros((_DIM_X, _DIM_X))
-    q_lin = Q_discrete_white_noise(dim=2, dt=dt_s, var=accel_sigma_mps2 ** 2)
-    q_yaw = Q_discrete_white_noise(dim=2, dt=dt_s, var=yaw_accel_sigma_rad_s2 ** 2)
+    q_lin = white_acceleration_q(dt_s, accel_sigma_mps2 ** 2)
+    q_yaw = white_acceleration_q(dt_s, yaw_accel_sigma_rad_s2 ** 2)
     for (p, v), q in (((0, 2), q_lin), ((1, 3), q_lin), ((4, 5), q_yaw)):
         Q[np.ix_([p, v], [p, v])] = q
     return F, Q
@@ -181,7 +252,7 @@ class _Track:
     __slots__ = ("confidence_measured", "kf", "rejected_streak", "robot_id", "t_measured_s",
                  "t_state_s", "team")
 
-    def __init__(self, team: str, robot_id: int, kf: KalmanFilter, t_s: float,
+    def __init__(self, team: str, robot_id: int, kf: LinearKalman, t_s: float,
                  confidence: float) -> None:
         self.team = team
         self.robot_id = robot_id
@@ -342,14 +413,12 @@ class RobotTracker:
 
     def _new_track(self, key: tuple[str, int], det: RobotDetection, t_s: float) -> _Track:
         c = self.config
-        kf = KalmanFilter(dim_x=_DIM_X, dim_z=_DIM_Z)
-        kf.x = np.array([[det.x_m], [det.y_m], [0.0], [0.0], [det.theta_rad], [0.0]],
-                        dtype=np.float64)
-        kf.P = np.diag([c.position_sigma_m ** 2, c.position_sigma_m ** 2,
-                        c.initial_speed_sigma_mps ** 2, c.initial_speed_sigma_mps ** 2,
-                        c.heading_sigma_rad ** 2, c.initial_yaw_rate_sigma_rad_s ** 2])
-        kf.H = _H.copy()
-        kf.R = self._R.copy()
+        x = np.array([[det.x_m], [det.y_m], [0.0], [0.0], [det.theta_rad], [0.0]],
+                     dtype=np.float64)
+        P = np.diag([c.position_sigma_m ** 2, c.position_sigma_m ** 2,
+                     c.initial_speed_sigma_mps ** 2, c.initial_speed_sigma_mps ** 2,
+                     c.heading_sigma_rad ** 2, c.initial_yaw_rate_sigma_rad_s ** 2])
+        kf = LinearKalman(x, P, _H.copy(), self._R.copy())
         return _Track(key[0], key[1], kf, t_s, det.confidence)
 
     def _measure(self, track: _Track, det: RobotDetection, t_s: float,

@@ -111,6 +111,27 @@ class FrameDetections:
 
 
 @dataclass(frozen=True, slots=True)
+class Rejection:
+    """A candidate the pipeline looked at and left out, and why (for people to check).
+
+    Attributes:
+        kind: "blob" (a colour region), "robot" (a team-colour dot or a fitted pattern)
+            or "ball" (an orange blob).
+        reason: why, in a few words ("too small", "off the field", ...).
+        pixel_x, pixel_y: where, px (centroid or pattern centre).
+        radius_px: its size in the image (a blob's equal-area radius), px.
+        color: the blob's colour class, or None.
+    """
+
+    kind: str
+    reason: str
+    pixel_x: float
+    pixel_y: float
+    radius_px: float
+    color: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class TrackedRobot:
     """A robot's filtered state after one frame (the tracker's output).
 

@@ -161,7 +161,8 @@ def _cmd_sim_serve(args: argparse.Namespace) -> int:
         yellow_port=args.yellow_port, referee=args.referee,
         referee_address=args.referee_address, record=Path(record) if record else None,
         duration_s=args.duration, multicast_interface=args.multicast_interface,
-        ttl=args.ttl, listen_host=args.listen, mode=args.mode, controller=args.controller)
+        ttl=args.ttl, listen_host=args.listen, mode=args.mode, controller=args.controller,
+        estimates=args.estimate_address if args.estimates else None)
     return run_cli(options)
 
 
@@ -197,6 +198,11 @@ def _register_sim_serve(sim_sub: argparse._SubParsersAction) -> None:
                             "(default: on)")
     serve.add_argument("--referee-address", type=address_arg, default="224.5.23.1:10003",
                        help="where the referee messages go (default 224.5.23.1:10003)")
+    serve.add_argument("--estimates", action=argparse.BooleanOptionalAction, default=True,
+                       help="publish each robot's true and believed heading every frame "
+                            "(HeadingEstimates, for smallsize view; default: on)")
+    serve.add_argument("--estimate-address", type=address_arg, default="224.5.23.2:10040",
+                       help="where the heading estimates go (default 224.5.23.2:10040)")
     serve.add_argument("--record", metavar="FILE.log",
                        help="write every published packet to this SSL log file (.log.gz: "
                             "compressed); kept when interrupted")
@@ -245,12 +251,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     turn.add_argument("--design", metavar="ROBOT.toml",
                       help="geometry the robot was built to (default: --robot's)")
     turn.set_defaults(func=_cmd_sim_turn)
-    from experiments.scenes import SCENES
+    from experiments.scene_catalog import SCENE_CATALOG
 
     render = sim_sub.add_parser(
         "render", help="render a scripted scene: video + calibration + truth",
-        description="Scenes: " + "; ".join(f"{s.name}: {s.description}" for s in SCENES.values()))
-    render.add_argument("scene", choices=sorted(SCENES))
+        description="Scenes: " + "; ".join(
+            f"{name}: {description}" for name, (description, _) in SCENE_CATALOG.items()))
+    render.add_argument("scene", choices=sorted(SCENE_CATALOG))
     render.add_argument("--out", help="output folder (default out/render-SCENE); its four "
                         "files are replaced together once all are complete")
     render.add_argument("--seed", type=seed, default=1, help="seed, 0 <= N < 2**63 (default 1)")

@@ -36,7 +36,7 @@ from experiments.outputs import OutputError, OutputSet
 from vision.calibration import CalibrationError, CameraCalibration
 from vision.colors import ColorProfile, ColorProfileError
 from vision.io import MediaError, PoseRow, read_table
-from vision.types import FrameDetections
+from vision.types import FrameDetections, Rejection
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -235,6 +235,11 @@ def add_detect_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--robot-height", type=nonneg_float, default=0.14, metavar="M",
                    help="height of the robot tops (marker plane), m (default 0.14)")
+    p.add_argument("--draw", metavar="OUT.png", default=None,
+                   help="write the image with what vision saw drawn on it: blobs, robots "
+                        "(ID, heading, confidence), balls, and what was rejected and why "
+                        "(an existing file is kept unless --force; never the image)")
+    add_force(p)
     p.set_defaults(func=_cmd_detect)
     return p
 
@@ -319,27 +324,82 @@ def _cmd_detect(args: argparse.Namespace) -> int:
         except (OSError, ColorProfileError) as exc:
             return _error(f"{args.colors}: {exc}" if str(args.colors) not in str(exc)
                           else str(exc))
+    outputs = OutputSet(inputs=(args.image, args.calib, args.colors), force=args.force)
+    try:
+        draw_tmp = None if args.draw is None else outputs.file(args.draw, "--draw")
+    except OutputError as exc:
+        return _error(f"smallsize vision detect: {exc}")
     image = _read_image(args.image)
     if image is None:
         return _error(f"{args.image}: cannot read image (missing or not an image file)")
     from vision.pipeline import VisionPipeline  # after the input checks: the heavy part
 
+    rejected: list[Rejection] = []
     try:
         pipeline = VisionPipeline(calibration, profile, robot_height_m=args.robot_height)
-        det = pipeline.process(image)
+        det = pipeline.process(image, rejected=rejected if draw_tmp is not None else None)
     except CalibrationError as exc:
         return _error(f"{args.image}: {exc}")
     except ValueError as exc:
         return _error(f"{args.image}: {exc}")
+    if draw_tmp is not None:
+        from vision.draw import draw_overlay
+
+        try:
+            with outputs:
+                overlay = draw_overlay(image, det, rejected, calibration, args.robot_height)
+                if not cv2.imwrite(str(draw_tmp), overlay):
+                    raise OutputError(f"--draw: {args.draw}: OpenCV cannot write this "
+                                      "image format")
+        except OutputError as exc:
+            return _error(f"smallsize vision detect: {exc}")
     calibrated = calibration is not None
     if args.json:
         print(json.dumps(detections_to_json(det, calibrated)))
     else:
         print(_table(args.image, det, calibrated, profile is None))
+        if args.draw is not None:
+            print(f"wrote {args.draw} ({len(rejected)} rejected candidates drawn)")
     return 0
 
 
 # ---------------------------------------------------------------------- track
+
+
+class _OverlayVideo:
+    """``vision track --overlay``: every frame with what vision saw drawn on it (mp4v)."""
+
+    def __init__(self, path: Path, name: str, calibration: CameraCalibration,
+                 robot_height_m: float) -> None:
+        self._path = path
+        self._name = name
+        self._writer: cv2.VideoWriter | None = None
+        self._fps = 0.0
+        self._calibration = calibration
+        self._height_m = robot_height_m
+
+    def open(self, fps: float) -> None:
+        """Take the video's frame rate (before the first frame)."""
+        self._fps = fps
+
+    def frame(self, image: np.ndarray, det: FrameDetections,
+              rejected: tuple[Rejection, ...]) -> None:
+        from vision.draw import draw_overlay
+
+        if self._writer is None:
+            height, width = image.shape[:2]
+            writer = cv2.VideoWriter(str(self._path), cv2.VideoWriter_fourcc(*"mp4v"),
+                                     self._fps, (width, height))
+            if not writer.isOpened():
+                raise OutputError(f"--overlay: {self._name}: cannot open an mp4v video writer")
+            self._writer = writer
+        self._writer.write(draw_overlay(image, det, rejected, self._calibration,
+                                        self._height_m))
+
+    def close(self) -> None:
+        if self._writer is not None:
+            self._writer.release()
+            self._writer = None
 
 
 def _cmd_track(args: argparse.Namespace) -> int:
@@ -350,10 +410,16 @@ def _cmd_track(args: argparse.Namespace) -> int:
     _existing_file(args.calib)
     outputs = OutputSet(inputs=(args.video, args.calib, args.colors), force=args.force)
     tmp = outputs.file(args.out, "--out")  # refused before anything is read or written
+    overlay_tmp = None if args.overlay is None else outputs.file(args.overlay, "--overlay")
     with outputs:
+        overlay = None if overlay_tmp is None else _OverlayVideo(
+            overlay_tmp, args.overlay, CameraCalibration.load(args.calib), args.robot_height)
         tracking = track_video(args.video, args.calib, colors=args.colors,
                                robot_height_m=args.robot_height, undistort=args.undistort,
-                               timeout_s=args.timeout)
+                               timeout_s=args.timeout, prefetch=True,
+                               on_frame=None if overlay is None else overlay.frame)
+        if overlay is not None:
+            overlay.open(tracking.fps)
         counts: list[int] = []
 
         def rows() -> Iterator[PoseRow]:
@@ -362,7 +428,11 @@ def _cmd_track(args: argparse.Namespace) -> int:
                 yield from frame.pose_rows()
 
         start = time.perf_counter()  # wall clock for the report only
-        n_rows = write_poses_csv(tmp, rows())
+        try:
+            n_rows = write_poses_csv(tmp, rows())
+        finally:
+            if overlay is not None:
+                overlay.close()
         elapsed = time.perf_counter() - start
     out = args.out
     frames = len(counts)
@@ -373,6 +443,8 @@ def _cmd_track(args: argparse.Namespace) -> int:
     print(f"robots per frame: {per_frame}; {n_rows} rows")
     print(f"{rate:.1f} frames/s")
     print(f"wrote {out}")
+    if args.overlay is not None:
+        print(f"wrote {args.overlay}")
     tracking.check_media()  # more than vision.track.MAX_BAD_SHARE bad frames: exit 2
     return EXIT_OK
 
@@ -583,6 +655,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     track.add_argument("--timeout", type=positive_float, default=0.5, metavar="S",
                        help="drop a robot after this long without a measurement, s "
                             "(default 0.5)")
+    track.add_argument("--overlay", default=None, metavar="OUT.mp4",
+                       help="also write the video with what vision saw drawn on every frame "
+                            "(blobs, robots, balls, rejections and why; mp4v)")
     track.set_defaults(func=_guarded(_cmd_track))
 
     add_serve_parser(vision_subparsers)

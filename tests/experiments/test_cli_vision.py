@@ -400,3 +400,61 @@ def test_cli_detect_json_on_the_photo(name, capsys):
     doc = json.loads(capsys.readouterr().out)
     _check([(r["team"], r["pixel_x"], r["pixel_y"]) for r in doc["robots"]], LABELS_PX[name])
     assert all("x_m" not in r for r in doc["robots"])
+
+
+# ------------------------------------------------------------------ overlays
+
+
+def _two_robot_video(tmp_path, frames=6):
+    camera, field = _sim_camera()
+    renderer = camera.FrameRenderer(CAMERA, field.lab(), seed=5)
+    images = [renderer.render([camera.RobotView("blue", 3, -1.0 + 0.01 * k, 0.4, 0.3),
+                               camera.RobotView("yellow", 10, 1.2, -0.5, -2.9)])
+              for k in range(frames)]
+    calib_path = tmp_path / "calib.yaml"
+    CAMERA.save(calib_path)
+    return write_video(tmp_path / "run.avi", images), calib_path, images
+
+
+def test_detect_draw_writes_the_overlay_and_keeps_existing_files(parser, capsys, tmp_path):
+    _, calib_path, images = _two_robot_video(tmp_path, frames=1)
+    image = tmp_path / "frame.png"
+    cv2.imwrite(str(image), images[0])
+    out_png = tmp_path / "seen.png"
+    code, out, err = run(parser, capsys, "detect", image, "--calib", calib_path,
+                         "--draw", out_png)
+    assert code == 0, err
+    drawn = cv2.imread(str(out_png))
+    assert drawn.shape == images[0].shape
+    changed = np.any(drawn != images[0], axis=2)
+    assert 500 < changed.sum() < 0.2 * changed.size  # rings and labels, not a new image
+    assert f"wrote {out_png}" in out
+    before = out_png.read_bytes()
+    code, _, err = run(parser, capsys, "detect", image, "--draw", out_png)
+    assert code == 2 and "--draw" in err and out_png.read_bytes() == before
+    code, _, err = run(parser, capsys, "detect", image, "--draw", image, "--force")
+    assert code == 2 and cv2.imread(str(image)).shape == images[0].shape
+
+
+def test_track_overlay_has_every_frame_and_the_same_poses(parser, capsys, tmp_path):
+    video, calib_path, images = _two_robot_video(tmp_path)
+    plain, drawn = tmp_path / "plain.csv", tmp_path / "drawn.csv"
+    overlay = tmp_path / "seen.mp4"
+    code, _, err = run(parser, capsys, "track", video, "--calib", calib_path, "--out", plain)
+    assert code == 0, err
+    code, out, err = run(parser, capsys, "track", video, "--calib", calib_path, "--out", drawn,
+                         "--overlay", overlay)
+    assert code == 0, err
+    assert plain.read_bytes() == drawn.read_bytes()
+    assert f"wrote {overlay}" in out
+    cap = cv2.VideoCapture(str(overlay))
+    frames = []
+    while True:
+        ok, f = cap.read()
+        if not ok:
+            break
+        frames.append(f)
+    assert len(frames) == len(images) and frames[0].shape == images[0].shape
+    # Each frame differs from its source where the overlay is drawn (mp4v is lossy).
+    diff = np.abs(frames[0].astype(int) - images[0].astype(int)).max(axis=2) > 60
+    assert diff.sum() > 300
