@@ -11,6 +11,13 @@ parallel processes or on a Ray cluster (:mod:`experiments.execution`); results
 are ordered by the trial list, so a seed gives the same results whatever the
 backend and ``jobs``.
 
+What every trial shares is made once per run, in this process, before any trial
+(:func:`prepare_process`): the lab camera's renderer and colour thresholds
+(:class:`experiments.rig.CameraAssets`) and the simulator's and camera's numba
+kernels (compiled, or loaded from numba's cache). Local workers are forked from this
+process and inherit them; Ray workers receive the camera assets through the object
+store once per run (``run_tasks(shared=...)``) and load the kernels from the cache.
+
 Beyond the paper, every trial seed's robot is first calibrated against the
 camera: its compass swung (:mod:`experiments.compass_cal`; modes
 ``fusion_cc`` and ``kalman_cc``) and its wheel radius and contact distance
@@ -39,24 +46,27 @@ from tqdm import tqdm
 
 from experiments.compass_cal import CompassCalibration, swing_compass
 from experiments.execution import Backend, run_tasks
-from experiments.figures import write_figures
 from experiments.kinematics_cal import KinematicCalibration, calibrate_kinematics
 from experiments.lab import DEFAULT_LAB, Lab
 from experiments.outputs import OutputSet
 from experiments.paper import TABLE1_AFTER_DEG, TABLE1_BEFORE_DEG, TABLE1_TARGETS_DEG
+from experiments.rig import CameraAssets, adopt_camera_assets, camera_assets
 from experiments.rotation import RotationTrial, run_rotation_trial, summarise
 from experiments.slip import SlipTrial, run_slip_trial
 from experiments.straight import StraightTrial, run_straight_trial
 from experiments.sweep import (
     SweepConfig,
     SweepResult,
+    SweepWorld,
     format_sweep_table,
-    run_k_sweep,
+    run_sweep_world,
+    sweep_result,
+    sweep_worlds,
     write_sweep_outputs,
 )
-from robot_ctrl import ControllerConfig
+from robot_ctrl import ControllerConfig, MotionCommand
 from robot_ctrl.estimators import MODES
-from sim2d import SimRobotSpec
+from sim2d import Field, SimRobotSpec
 
 CALIBRATED = {"encoder_kc": "encoder", "fusion_cc": "fusion", "kalman_cc": "kalman"}
 """Report modes with a calibration → the estimator they run: ``_kc`` with the
@@ -147,13 +157,17 @@ class RobotCalibrations:
         return base, lab.sim.robot
 
 
-def _prepare(item: tuple[SweepConfig | int, Lab]) -> RobotCalibrations | SweepResult:
-    """Phase one: the K sweep (one long job beside the rest), or a robot's calibrations."""
-    what, lab = item
-    if isinstance(what, SweepConfig):
-        return run_k_sweep(what, lab=lab)
-    return RobotCalibrations(what, swing_compass(what, lab=lab),
-                             calibrate_kinematics(what, lab=lab))
+PrepareItem = SweepWorld | tuple[int, Lab]
+"""A task of phase one: a world of the K sweep, or (seed, lab) of a robot to calibrate."""
+
+
+def _prepare(item: PrepareItem) -> RobotCalibrations | list:
+    """Phase one: a world of the K sweep (its robots' windows), or a robot's calibrations."""
+    if isinstance(item, SweepWorld):
+        return run_sweep_world(item)
+    seed, lab = item
+    return RobotCalibrations(seed, swing_compass(seed, lab=lab),
+                             calibrate_kinematics(seed, lab=lab))
 
 
 @dataclass(frozen=True)
@@ -195,6 +209,40 @@ def _run(spec: TrialSpec) -> RotationTrial | StraightTrial | SlipTrial:
     return replace(trial, mode=spec.report_mode)
 
 
+def _prepare_with(assets: CameraAssets, item: PrepareItem) -> RobotCalibrations | list:
+    """:func:`_prepare` with the run's camera assets (a Ray task)."""
+    adopt_camera_assets(assets)
+    return _prepare(item)
+
+
+def _run_with(assets: CameraAssets, spec: TrialSpec) -> RotationTrial | StraightTrial | SlipTrial:
+    """:func:`_run` with the run's camera assets (a Ray task)."""
+    adopt_camera_assets(assets)
+    return _run(spec)
+
+
+def lab_camera_assets(lab: Lab) -> CameraAssets:
+    """The renderer and colour thresholds of ``lab``'s camera over the lab floor (built
+    once per process)."""
+    return camera_assets(lab.sim.camera, Field.lab(), lab.sim.robot.chassis)
+
+
+def prepare_process(lab: Lab, kernels: bool = True) -> CameraAssets:
+    """Make in this process what every trial of ``lab`` shares: the camera assets and,
+    with ``kernels``, the numba kernels a trial runs (a robot driving beside the ball,
+    watched by the camera for six frames: compiled on the first run after an install,
+    loaded from numba's cache afterwards). Nothing of it feeds a result."""
+    assets = lab_camera_assets(lab)
+    if not kernels:
+        return assets
+    world = lab.world(0)
+    lab.add_robot(world, "blue", 0, 0.0, 0.0, 0.0, mode="fusion")
+    world.add_ball(0.5, 0.0)
+    world.command("blue", 0, MotionCommand(0.3, 0.0, 1.0))
+    lab.rig(world, 0).measure("blue", 0, 0.1)
+    return assets
+
+
 def _seeds(cfg: ReproduceConfig) -> list[int]:
     return sorted({cfg.seed + k for k in range(cfg.rotation_trials)} | {cfg.seed})
 
@@ -220,16 +268,22 @@ def describe_task(item: object) -> str:
     """A reproduce task's spec and seed, for a failure report."""
     if isinstance(item, TrialSpec):
         return f"{item.kind} {item.param:g} {item.report_mode} seed {item.seed}"
-    if isinstance(item, tuple) and isinstance(item[0], SweepConfig):
-        return f"K sweep seed {item[0].seed}"
+    if isinstance(item, SweepWorld):
+        return f"K sweep world seed {item.world_seed}"
     if isinstance(item, tuple):
         return f"calibrations seed {item[0]}"
     return repr(item)
 
 
-def _map(cfg: ReproduceConfig, func, items: list, bar: tqdm) -> list:
+def _map(cfg: ReproduceConfig, func, items: list, bar: tqdm, assets: CameraAssets) -> list:
     """``func`` over ``items`` on ``cfg.executor``, in item order (local workers ignore
-    Ctrl-C; an interrupt stops them, :func:`experiments.execution.run_tasks`)."""
+    Ctrl-C; an interrupt stops them, :func:`experiments.execution.run_tasks`). Ray tasks
+    get ``assets`` from the object store (put once); local workers are forked from this
+    process, which holds them already."""
+    if cfg.executor.kind == "ray":
+        with_assets = _prepare_with if func is _prepare else _run_with
+        return run_tasks(with_assets, items, cfg.executor, shared=assets, use_shared=True,
+                         describe=describe_task, bar=bar)
     return run_tasks(func, items, cfg.executor, describe=describe_task, bar=bar)
 
 
@@ -239,13 +293,19 @@ def run_all(cfg: ReproduceConfig, progress: bool = True
     K sweep, then run every trial (in ``cfg.jobs`` processes), in trial-list order."""
     seeds = _seeds(cfg)
     n_trials = len(_specs(cfg, None))
-    bar = tqdm(total=1 + len(seeds) + n_trials, desc="trials", unit="trial", file=sys.stderr,
-               disable=not progress)
+    bar = tqdm(total=cfg.sweep_config.seeds + len(seeds) + n_trials, desc="trials",
+               unit="trial", file=sys.stderr, disable=not progress)
     try:
-        first = _map(cfg, _prepare, [(what, cfg.lab) for what in (cfg.sweep_config, *seeds)],
-                     bar)
-        sweep, cals = first[0], first[1:]
-        trials = _map(cfg, _run, _specs(cfg, {c.seed: c for c in cals}), bar)
+        assets = prepare_process(cfg.lab, kernels=cfg.executor.kind == "local")
+        # The sweep's worlds first (the longest tasks), then the robots' calibrations.
+        worlds = sweep_worlds(cfg.sweep_config, cfg.lab)
+        t0 = time.perf_counter()
+        first = _map(cfg, _prepare, [*worlds, *((seed, cfg.lab) for seed in seeds)], bar,
+                     assets)
+        sweep = sweep_result(cfg.sweep_config, first[:len(worlds)], cfg.lab,
+                             time.perf_counter() - t0)
+        cals = first[len(worlds):]
+        trials = _map(cfg, _run, _specs(cfg, {c.seed: c for c in cals}), bar, assets)
         return trials, cals, sweep
     finally:
         bar.close()
@@ -470,6 +530,8 @@ def reproduce(cfg: ReproduceConfig, progress: bool = True) -> ReproduceOutput:
     The files are written into a staging folder inside ``cfg.out_dir`` and replace the old
     ones together once all are written (:class:`experiments.outputs.OutputSet`); an error or
     an interrupt leaves the old files as they were."""
+    from experiments.figures import write_figures  # matplotlib: not in a Ray worker's import
+
     t0 = time.perf_counter()
     results, cals, sweep = run_all(cfg, progress)
     doc = build_results(cfg, results, time.perf_counter() - t0)

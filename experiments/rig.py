@@ -7,7 +7,6 @@ frames and the camera's calibration.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -22,17 +21,107 @@ from vision.colors import ColorProfile
 from vision.pipeline import VisionPipeline
 
 
-@functools.lru_cache(maxsize=4)
-def shared_renderer(params: CameraParams, field: Field,
-                    chassis: ChassisParams | None = None) -> FrameRenderer:
-    """One renderer per camera, field and chassis per process (building one takes
-    ≈ 0.5 s); markers at the chassis' height (default chassis: 0.14 m)."""
+@dataclass(frozen=True)
+class CameraAssets:
+    """What every trial watched by one lab camera shares, built once per run: the
+    renderer (per-pixel rays, the rendered background, the sensor-noise bank) and the
+    colour thresholds calibrated on its frames.
+
+    A worker that receives them (:func:`adopt_camera_assets`, e.g. from Ray's object
+    store) uses them instead of building its own; they are the same objects a build in
+    the worker would give, so the trials' results do not change.
+
+    Attributes:
+        camera: camera placement and lens.
+        field: the floor it watches.
+        chassis: the robots' chassis it draws (None: :class:`sim2d.ChassisParams`).
+        renderer: the frame renderer (building one takes ≈ 0.5 s).
+        profile: the colour thresholds (:func:`lab_color_profile`).
+    """
+
+    camera: CameraParams
+    field: Field
+    chassis: ChassisParams | None
+    renderer: FrameRenderer
+    profile: ColorProfile
+
+    @property
+    def key(self) -> tuple[CameraParams, Field, ChassisParams | None]:
+        """What the assets were built for."""
+        return self.camera, self.field, self.chassis
+
+
+_ASSETS: dict[tuple[CameraParams, Field, ChassisParams | None], CameraAssets] = {}
+_MAX_ASSETS = 4  # ≈ 60 MB each at 780 × 580 px
+_builds = 0
+
+
+def assets_built() -> int:
+    """How many times this process has built camera assets (not received them)."""
+    return _builds
+
+
+def _keep(assets: CameraAssets) -> None:
+    _ASSETS.pop(assets.key, None)
+    while len(_ASSETS) >= _MAX_ASSETS:
+        del _ASSETS[next(iter(_ASSETS))]  # the oldest
+    _ASSETS[assets.key] = assets
+
+
+def adopt_camera_assets(assets: CameraAssets) -> None:
+    """Use ``assets`` in this process for their camera, field and chassis."""
+    if _ASSETS.get(assets.key) is not assets:
+        _keep(assets)
+
+
+def camera_assets(params: CameraParams, field: Field,
+                  chassis: ChassisParams | None = None) -> CameraAssets:
+    """The renderer and colour thresholds of this camera, field and chassis: received or
+    built earlier in this process, else built now (the last four are kept)."""
+    global _builds
+    found = _ASSETS.get((params, field, chassis))
+    if found is None:
+        renderer = _build_renderer(params, field, chassis)
+        found = CameraAssets(params, field, chassis, renderer, _calibrate(renderer, field))
+        _builds += 1
+        _keep(found)
+    return found
+
+
+def assets_probe(assets: CameraAssets, lookups: int) -> int:
+    """A task that checks the sharing of camera assets: receive ``assets``, look them up
+    ``lookups`` times as trials do, and return :func:`assets_built` (0 in a worker that
+    never built its own)."""
+    adopt_camera_assets(assets)
+    for _ in range(lookups):
+        camera_assets(*assets.key)
+    return assets_built()
+
+
+def _build_renderer(params: CameraParams, field: Field,
+                    chassis: ChassisParams | None) -> FrameRenderer:
     body = chassis if chassis is not None else ChassisParams()
     return FrameRenderer(params.calibration(), field, robot_height_m=body.height_m,
                          chassis=body, imperfections=params.imperfections, seed=12345)
 
 
-@functools.lru_cache(maxsize=4)
+def _calibrate(renderer: FrameRenderer, field: Field) -> ColorProfile:
+    hx = 0.6 * field.half_length_m
+    hy = 0.5 * field.half_width_m
+    robots = [RobotView(team, rid, -hx + (2 * hx) * (rid + 4 * (team == "yellow")) / 7,
+                        hy if team == "blue" else -hy, 0.4 * rid)
+              for team in ("blue", "yellow") for rid in range(4)]
+    frame = renderer.render(robots, [BallView(0.0, 0.0)], rng=np.random.default_rng(7))
+    return auto_calibrate(frame)
+
+
+def shared_renderer(params: CameraParams, field: Field,
+                    chassis: ChassisParams | None = None) -> FrameRenderer:
+    """One renderer per camera, field and chassis per process (building one takes
+    ≈ 0.5 s); markers at the chassis' height (default chassis: 0.14 m)."""
+    return camera_assets(params, field, chassis).renderer
+
+
 def lab_color_profile(params: CameraParams, field: Field,
                       chassis: ChassisParams | None = None) -> ColorProfile:
     """The colour thresholds of this camera, calibrated once per lab session the way
@@ -42,14 +131,7 @@ def lab_color_profile(params: CameraParams, field: Field,
     Every trial then reuses them (building and calibrating per trial costs
     ≈ 0.25 s); the camera's imperfections are the same for all trials.
     """
-    renderer = shared_renderer(params, field, chassis)
-    hx = 0.6 * field.half_length_m
-    hy = 0.5 * field.half_width_m
-    robots = [RobotView(team, rid, -hx + (2 * hx) * (rid + 4 * (team == "yellow")) / 7,
-                        hy if team == "blue" else -hy, 0.4 * rid)
-              for team in ("blue", "yellow") for rid in range(4)]
-    frame = renderer.render(robots, [BallView(0.0, 0.0)], rng=np.random.default_rng(7))
-    return auto_calibrate(frame)
+    return camera_assets(params, field, chassis).profile
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,10 @@ The grid is the product modes × every key's values × seeds (× ``target_deg`` 
 rotation study). Every cell's configuration is built and checked through the existing TOML
 mappings (:func:`sim2d.toml_mapping.dataclass_from_table` and
 :func:`sim2d.config.check_sim_config`; :func:`robot_ctrl.config_file.config_from_toml`)
-before anything runs, so a bad key or value is one line naming it. A match runs the
-default simulator and controller (``MatchConfig`` takes no lab), so a match study varies
-modes and seeds only.
+before anything runs, so a bad key or value is one line naming it. A match plays with
+the cell's simulator configuration (robots as built, sensors, ball) and controller
+configuration (``MatchConfig.sim`` and ``MatchConfig.controller``); the lab camera's keys
+do not change a match (its camera world model watches the division's field).
 
 Task k of a study is a pure function of its cell and seed; the tasks run on any
 :class:`experiments.execution.Backend` and come back in grid order, so the table is the
@@ -280,9 +281,10 @@ def spec_from_toml(text: str) -> StudySpec:
              and 1.0 <= duration <= 86400.0,
              f"duration_s: must be a number of seconds in [1, 86400], got {duration!r}")
     keys = _grid(data, "sim") + _grid(data, "robot")
-    _require(kind == "rotation" or not keys,
-             f"{keys[0].column if keys else ''}: a match study varies modes and seeds only "
-             "(a match runs the default simulator and controller); use kind = \"rotation\"")
+    camera = [k.column for k in keys if k.file == "sim" and k.key.startswith("camera.")]
+    _require(kind == "rotation" or not camera,
+             f"{camera[0] if camera else ''}: a match does not use the lab camera (its "
+             "camera world model watches the division's field); use kind = \"rotation\"")
     spec = StudySpec(
         kind=kind, modes=tuple(modes), seeds=_int(data, "seeds", 3, 1, MAX_STUDY_SEEDS),
         seed=_int(data, "seed", 1, 0, 2 ** 62), target_deg=tuple(float(t) for t in targets),
@@ -357,9 +359,10 @@ def run_task(run: StudyRun, task: StudyTask) -> dict[str, float]:
     from experiments.match import MatchConfig, run_match
 
     spec = run.spec
+    lab = run.labs[task.cell]
     result = run_match(MatchConfig(division=spec.division, duration_s=spec.duration_s,
                                    blue_mode=task.mode, yellow_mode=spec.opponent,
-                                   seed=task.seed))
+                                   seed=task.seed, sim=lab.sim, controller=lab.robot))
     row: dict[str, float] = {}
     for team in ("blue", "yellow"):
         s = result.stats(team)

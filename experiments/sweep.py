@@ -59,6 +59,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -296,8 +297,9 @@ def _steps(cfg: SweepConfig) -> tuple[int, int]:
 
 
 @dataclass(frozen=True)
-class _WorldTask:
-    """One world of a sweep, as a task (:mod:`experiments.execution`)."""
+class SweepWorld:
+    """One world of a sweep, as a task (:mod:`experiments.execution`,
+    :func:`run_sweep_world`)."""
 
     cfg: SweepConfig
     world_seed: int
@@ -306,8 +308,16 @@ class _WorldTask:
     lab: Lab
 
 
-def _world_task(task: _WorldTask) -> list[_RobotRun]:
+def run_sweep_world(task: SweepWorld) -> list[_RobotRun]:
+    """One world of a sweep: its robots' windows (a pure function of ``task``)."""
     return _run_world(task.cfg, task.world_seed, task.sensors, task.estimator, task.lab)
+
+
+def sweep_worlds(cfg: SweepConfig, lab: Lab = DEFAULT_LAB) -> list[SweepWorld]:
+    """The worlds of a sweep, in seed order: world s has seed ``cfg.seed + s``."""
+    sensors = sweep_sensors(lab)
+    return [SweepWorld(cfg, cfg.seed + s, sensors, lab.robot.estimator, lab)
+            for s in range(cfg.seeds)]
 
 
 def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB,
@@ -319,22 +329,29 @@ def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB,
     simulator and controller configuration (TOML files).
     """
     t0 = time.perf_counter()
+    worlds = run_tasks(run_sweep_world, sweep_worlds(cfg, lab),
+                       backend if backend is not None else LOCAL,
+                       describe=lambda t: f"K sweep world seed {t.world_seed}")
+    return sweep_result(cfg, worlds, lab, time.perf_counter() - t0)
+
+
+def sweep_result(cfg: SweepConfig, worlds: Sequence[list[_RobotRun]], lab: Lab,
+                 wall_time_s: float) -> SweepResult:
+    """The sweep's result from its worlds' runs (:func:`run_sweep_world` of every
+    :func:`sweep_worlds` task, in that order), with the theory beside it; ``wall_time_s``:
+    what the worlds took, s (reported only)."""
     sensors = sweep_sensors(lab)
     estimator = lab.robot.estimator
     model = FusionErrorModel.from_sensors(sensors, estimator)
     nk = len(cfg.k_values_per_s)
     ms = np.zeros((cfg.seeds, nk, cfg.robots_per_k))
     current = np.zeros((cfg.seeds, nk, cfg.robots_per_k))
-    tasks = [_WorldTask(cfg, cfg.seed + s, sensors, estimator, lab) for s in range(cfg.seeds)]
-    worlds = run_tasks(_world_task, tasks, backend if backend is not None else LOCAL,
-                       describe=lambda t: f"K sweep world seed {t.world_seed}")
     for s, runs in enumerate(worlds):
         filled = [0] * nk
         for run in runs:
             ms[s, run.k_index, filled[run.k_index]] = run.mean_square_rad2
             current[s, run.k_index, filled[run.k_index]] = run.current_a
             filled[run.k_index] += 1
-    wall = time.perf_counter() - t0
     standing = np.sqrt(np.mean(current ** 2, axis=(0, 2)))
     steps, first = _steps(cfg)
     budgets = run_error_budget(cfg.k_values_per_s, model, steps, first,
@@ -370,7 +387,7 @@ def run_k_sweep(cfg: SweepConfig, lab: Lab = DEFAULT_LAB,
     return SweepResult(cfg, model, tuple(points), estimator.complementary_gain_per_s,
                        noise_optimal_k_per_s(model), float(grid[int(np.argmin(steady))]),
                        tuple(curve_k.tolist()),
-                       tuple(math.degrees(b.total_rad) for b in curve), wall)
+                       tuple(math.degrees(b.total_rad) for b in curve), wall_time_s)
 
 
 # ---------------------------------------------------------------- report

@@ -316,14 +316,17 @@ class CameraWorldModel:
     @classmethod
     def for_field(cls, field: Field, rng: np.random.Generator,
                   camera: CameraParams | None = None, latency_frames: int = 0,
-                  renderer_seed: int = 0) -> CameraWorldModel:
+                  renderer_seed: int = 0, chassis: ChassisParams | None = None
+                  ) -> CameraWorldModel:
         """Build renderer, pipeline and tracker for one camera over ``field``
-        (default camera: :func:`division_b_camera`)."""
+        (default camera: :func:`division_b_camera`); the robots drawn with ``chassis``
+        (default :class:`sim2d.ChassisParams`), their markers at its height."""
         params = camera if camera is not None else division_b_camera()
+        body = chassis if chassis is not None else ChassisParams()
         calib = params.calibration()
-        renderer = FrameRenderer(calib, field, imperfections=params.imperfections,
-                                 seed=renderer_seed)
-        pipeline = VisionPipeline(calib)
+        renderer = FrameRenderer(calib, field, robot_height_m=body.height_m, chassis=body,
+                                 imperfections=params.imperfections, seed=renderer_seed)
+        pipeline = VisionPipeline(calib, robot_height_m=body.height_m)
         tracker = RobotTracker(frame_period_s=FRAME_PERIOD_S)
         return cls(renderer, pipeline, tracker, rng, latency_frames)
 

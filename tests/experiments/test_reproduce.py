@@ -21,6 +21,14 @@ def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
         doc.pop("wall_time_s")
     assert one == two
     assert out_one.calibration == out_two.calibration
+    # The sweep's worlds ran beside the calibrations: the same sweep as on its own.
+    from experiments.sweep import run_k_sweep, sweep_document
+
+    alone = sweep_document(run_k_sweep(_small(tmp_path, 1).sweep))
+    beside = sweep_document(out_two.sweep)
+    alone.pop("wall_time_s")
+    beside.pop("wall_time_s")
+    assert beside == alone and len(beside["points"]) == 3
     sweep = json.loads((tmp_path / "j1" / "sweep_k.json").read_text(encoding="utf-8"))
     assert len(sweep["points"]) == 3
     on_disk = json.loads((tmp_path / "j1" / "results.json").read_text(encoding="utf-8"))
@@ -59,3 +67,26 @@ def test_same_seed_same_results_whatever_jobs_and_schema(tmp_path):
 def test_cli_rejects_bad_jobs(capsys):
     assert main(["reproduce", "--jobs", "0"]) == 2
     assert "--jobs" in capsys.readouterr().err
+
+
+def test_trials_use_the_camera_assets_made_once_or_received():
+    import dataclasses
+    import pickle
+
+    from experiments import rig
+    from experiments.lab import DEFAULT_LAB
+    from experiments.reproduce import TrialSpec, _run, prepare_process
+
+    assets = prepare_process(DEFAULT_LAB)
+    built = rig.assets_built()
+    spec = TrialSpec("rotation", 90.0, "fusion", 3)
+    trial = _run(spec)
+    assert rig.assets_built() == built and trial.vision_frames > 0
+    # A received copy (what a Ray worker unpickles from the object store) is used as is
+    # and gives the same trial, bit for bit.
+    received = pickle.loads(pickle.dumps(assets, protocol=5))
+    rig.adopt_camera_assets(received)
+    assert rig.camera_assets(*assets.key) is received
+    again = _run(spec)
+    assert rig.assets_built() == built
+    assert json.dumps(dataclasses.asdict(again)) == json.dumps(dataclasses.asdict(trial))

@@ -64,8 +64,8 @@ def test_grid_order_and_cells_carry_the_values():
     ('[sim]\nsensors.gyro.scale_factor_error_std = 0.1\n',
      "sim.sensors.gyro.scale_factor_error_std: must be a list of values"),
     ('modes = ["gyro"]\n', "modes: must be a list of"),
-    ('kind = "match"\n[sim]\nball.radius_m = [0.02]\n',
-     "sim.ball.radius_m: a match study varies modes and seeds only"),
+    ('kind = "match"\n[sim]\ncamera.height_m = [3.0]\n',
+     "sim.camera.height_m: a match does not use the lab camera"),
     ('sedes = 3\n', "sedes: unknown key(s)"),
 ])
 def test_a_bad_spec_is_one_line_naming_the_key(text, message):
@@ -151,3 +151,40 @@ def test_match_study_rows_have_both_sides(capsys, tmp_path):
     assert rows[0]["mode"] == "encoder" and rows[0]["seed"] == "1"
     assert set(study.MATCH_METRICS) <= set(rows[0])
     assert float(rows[0]["blue_goals"]) >= 0
+
+
+MATCH_GRID = ('kind = "match"\nmodes = ["fusion"]\nseeds = 1\nduration_s = 2\n[sim]\n'
+              'sensors.gyro.scale_factor_error_std = [0.005, 0.2]\n'
+              '[robot]\nestimator.complementary_gain_per_s = [0.8]\n')
+
+
+def test_a_match_is_built_from_each_cells_configuration():
+    from experiments.match import MatchConfig, _Match
+
+    spec = study.spec_from_toml(MATCH_GRID)
+    labs = study.build_labs(spec)
+    assert [lab.sim.sensors.gyro.scale_factor_error_std for lab in labs] == [0.005, 0.2]
+    for lab in labs:
+        world = _Match(MatchConfig(duration_s=2.0, robots_per_team=2, sim=lab.sim,
+                                   controller=lab.robot)).world
+        assert world.sensor_suite == lab.sim.sensors
+        for key in world.robots():
+            assert world.robot_spec(*key) == lab.sim.robot
+            assert world.robot_controller(*key).config.complementary_gain_per_s == 0.8
+
+
+@pytest.mark.claims
+def test_a_match_study_cell_plays_its_configuration():
+    # A gyro scale error of 20 % changes the fused robots' turns, so the match; the
+    # default value's cell is the plain match of that seed.
+    from experiments.match import MatchConfig, run_match, without_wall_time
+
+    labs = study.build_labs(study.spec_from_toml(MATCH_GRID))
+
+    def doc(**lab):
+        return without_wall_time(run_match(MatchConfig(duration_s=2.0, seed=1,
+                                                       robots_per_team=2, **lab)).to_json())
+
+    default = doc()
+    assert doc(sim=labs[0].sim) == default
+    assert doc(sim=labs[1].sim) != default

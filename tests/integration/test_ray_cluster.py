@@ -5,13 +5,17 @@ The module starts a head node (``ray start --head``, 1 CPU) and one extra worker
 ``ray stop --force`` (which stops every Ray process of this machine: do not run the
 module beside a Ray cluster of your own). Against it:
 
-* the same tournament (2 matches × 30 s) through ``--backend ray --address`` and through
+* the same tournament (2 matches × 15 s) through ``--backend ray --address`` and through
   the local backend gives the identical JSON (wall times aside);
 * a study (cells' labs through the object store) gives the same table as locally;
 * a task that raises is reported with its spec (exit status 1, one line naming it) while
   the others finish;
 * (slower tier) a worker process SIGKILLed mid-match is retried by Ray, and the JSON is
-  still identical.
+  still identical;
+* reproduce's trials receive the lab camera's renderer and colour thresholds through the
+  object store (no worker builds its own) and give the results of a local run;
+* Ctrl-C (SIGINT) in the middle of a study on the cluster: exit 130, one line on stderr,
+  the earlier outputs intact, and no task of it left running on the cluster.
 
 In the slower tier (``pytest -m claims``). Skipped when Ray (the ``cluster`` extra,
 ``pip install '.[cluster]'``) is not installed.
@@ -51,7 +55,7 @@ from experiments.tournament import TournamentConfig, run_tournament
 pytestmark = pytest.mark.claims
 
 HOST = "127.0.0.1"
-MATCHES, DURATION_S, SEED = 2, 30.0, 11
+MATCHES, DURATION_S, SEED = 2, 15.0, 11
 
 
 def _free_port() -> int:
@@ -188,3 +192,69 @@ def test_study_on_the_cluster_equals_local(cluster):
     on_ray = study.table_csv(study.run_study(spec, Backend("ray", 1, cluster)))
     assert on_ray == local
     assert len(local.splitlines()) == 1 + 8
+
+
+def test_reproduce_trials_get_the_camera_assets_from_the_object_store(cluster):
+    import dataclasses
+
+    import ray
+
+    from experiments import reproduce, rig
+    from experiments.lab import DEFAULT_LAB
+
+    assets = reproduce.lab_camera_assets(DEFAULT_LAB)
+    spec = reproduce.TrialSpec("rotation", 90.0, "fusion", 3)
+    local = reproduce._run(spec)
+    backend = Backend("ray", 1, cluster)
+    ray.init(address=cluster, include_dashboard=False, log_to_driver=False)
+    try:  # one driver for both calls: the second reuses the first's workers
+        # No worker builds the renderer or calibrates the colours: it uses what it got.
+        assert run_tasks(rig.assets_probe, [3, 3], backend, shared=assets,
+                         use_shared=True) == [0, 0]
+        on_ray = run_tasks(reproduce._run_with, [spec], backend, shared=assets,
+                           use_shared=True)
+    finally:
+        ray.shutdown()
+    # The same trial as in this process, field by field (NaN-safe).
+    assert json.dumps(dataclasses.asdict(on_ray[0])) == json.dumps(dataclasses.asdict(local))
+    assert local.vision_frames > 0
+
+
+INTERRUPTED_SPEC = ('kind = "rotation"\nmodes = ["encoder", "fusion"]\nseeds = 12\n'
+                    'target_deg = 3600\n')
+
+
+def test_ctrl_c_mid_study_exits_130_keeps_old_files_and_leaves_no_task(cluster, tmp_path):
+    spec, out = tmp_path / "spec.toml", tmp_path / "out"
+    spec.write_text(INTERRUPTED_SPEC)
+    out.mkdir()
+    old = {name: f"earlier {name}\n" for name in ("study.csv", "summary.json", "summary.md")}
+    for name, text in old.items():
+        (out / name).write_text(text)
+    proc = subprocess.Popen(
+        [_smallsize(), "study", str(spec), "--out", str(out), "--force", "--no-progress",
+         "--backend", "ray", "--address", cluster],
+        env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 90
+        while not _task_workers() and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.1)
+        assert _task_workers(), "no Ray worker was seen running a task of the study"
+        time.sleep(1.0)  # mid-task
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _stdout, stderr = proc.communicate(timeout=60)
+        stopped_s = time.monotonic() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, stderr
+    assert stopped_s < 30.0
+    lines = stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("smallsize study: interrupted"), stderr
+    assert {p.name: p.read_text() for p in out.iterdir()} == old
+    # The cancelled tasks' workers are gone (force-cancelled), none still runs a task.
+    deadline = time.monotonic() + 20
+    while _task_workers() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert _task_workers() == []

@@ -122,6 +122,25 @@ def test_camera_model_covers_division_b():
     assert math.hypot(s.ball.x_m - b.x_m, s.ball.y_m - b.y_m) < 0.005
 
 
+@pytest.mark.claims  # builds a second Division B renderer (≈ 5 s)
+def test_camera_model_draws_and_sees_the_given_chassis():
+    # A taller, wider robot (a match's simulator configuration): drawn with its shape,
+    # markers at its height, and vision back-projects at that height, so poses stay exact.
+    field = Field.division_b()
+    tall = ChassisParams(radius_m=0.085, height_m=0.15)
+    wm = CameraWorldModel.for_field(field, np.random.default_rng(1), renderer_seed=4,
+                                    chassis=tall)
+    assert wm.renderer.chassis == tall and wm.renderer.robot_height_m == 0.15
+    w = World(field, seed=3, log=False)
+    w.add_robot("blue", 0, -2.0, 1.5, 0.7)
+    for _ in range(2):
+        w.step(14)
+        s = wm.observe(w)
+    (seen,) = s.robots
+    truth = w.robot_truth("blue", 0)
+    assert math.hypot(seen.x_m - truth.x_m, seen.y_m - truth.y_m) < 0.003
+
+
 def test_the_team_is_told_the_simulated_robot_and_clock():
     chassis = ChassisParams()
     shape = robot_shape()
