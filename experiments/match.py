@@ -52,10 +52,11 @@ from experiments.match_stats import REACH_M, MatchStats, TeamStats
 from experiments.placement import BallPlacer
 from experiments.replay import BallRecord, FrameLog, FrameRecord, MatchVideo, RobotRecord
 from experiments.worlds import CameraWorldModel, FastWorldModel, WorldModel, team_nav_config
-from robot_ctrl import MotionCommand
+from robot_ctrl import ControllerConfig, MotionCommand
 from robot_ctrl.estimators import MODES
 from sim2d import World
 from sim2d.clock import BASE_RATE_HZ, CAMERA_PERIOD_TICKS
+from sim2d.config import SimConfig, world_from_config
 from strategy.referee import Referee, RefereeConfig
 from strategy.team import Team
 from strategy.types import (
@@ -103,9 +104,21 @@ class MatchConfig:
         video: write a top-view mp4 here, or None.
         log: write a JSON-lines frame log here, or None.
         ssl_log: write an SSL log file here (:mod:`experiments.match_ssl_log`), or None.
+        view_port: show the match on the web viewer at this TCP port of 127.0.0.1
+            (:class:`experiments.match_ssl_log.MatchViewFeed`; 0: any free port), or
+            None; the match is then paced to ``view_speed`` × real time (results
+            unchanged).
+        view_speed: simulated seconds per wall second while viewed (> 0).
         robots_per_team: robots a team (1 … the field's maximum); None for the
             field's ``team_count_max``.
         video_every: encode one frame in this many (2 → 30 fps).
+        sim: the simulated robots as built (chassis, drive, mechanical errors), their
+            sensors and the ball (``smallsize sim config dump``; its ``camera`` is the
+            lab's, not used: the camera world model watches the division's field).
+        controller: what every robot's controller believes and runs
+            (``smallsize config dump``); the estimator mode is each team's.
+        controller_runs_on: "firmware" (the C99 controller, double build: the same
+            match bit for bit as "python", and faster) or "python" (``robot_ctrl``).
     """
 
     division: str = "B"
@@ -119,11 +132,19 @@ class MatchConfig:
     robots_per_team: int | None = None
     video_every: int = 2
     ssl_log: Path | None = None
+    view_port: int | None = None
+    view_speed: float = 1.0
+    sim: SimConfig = field(default_factory=SimConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    controller_runs_on: str = "firmware"
 
     def __post_init__(self) -> None:
         if self.division not in DIVISIONS:
             raise ValueError(f"division: must be one of {', '.join(DIVISIONS)}, "
                              f"got {self.division!r}")
+        if self.controller_runs_on not in ("firmware", "python"):
+            raise ValueError("controller_runs_on: must be 'firmware' or 'python', "
+                             f"got {self.controller_runs_on!r}")
         d = self.duration_s
         if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d)
                                                                           and d > 0):
@@ -259,11 +280,11 @@ def _make_parts(cfg: MatchConfig, field_: Field, ids: list[int]
     else:
         world_model = CameraWorldModel.for_field(
             field_, np.random.default_rng(ss_vision),
-            renderer_seed=int(ss_render.generate_state(1)[0]))
+            renderer_seed=int(ss_render.generate_state(1)[0]), chassis=cfg.sim.robot.chassis)
     referee_config = RefereeConfig.division_a() if cfg.division == "A" else RefereeConfig()
     referee = Referee(field_, half_duration_s=cfg.half_duration_s, config=referee_config)
     # The navigators advance what they see by the world model's own delivery delay.
-    nav = team_nav_config(world_model.latency_s)
+    nav = team_nav_config(world_model.latency_s, cfg.sim.robot.chassis)
     teams = {"blue": Team("blue", field_, ids, rng=np.random.default_rng(ss_blue),
                           nav_config=nav),
              "yellow": Team("yellow", field_, ids, rng=np.random.default_rng(ss_yellow),
@@ -297,12 +318,14 @@ class _Match:
     def __init__(self, cfg: MatchConfig) -> None:
         self.cfg = cfg
         self.field = field_ = cfg.field()
-        self.world = world = World(field_, seed=cfg.seed, log=False)
+        self.world = world = world_from_config(field_, cfg.seed, cfg.sim, log=False)
         n = cfg.team_size
         self.ids = list(range(n))
         for team in TEAMS:
             for rid, (x, y, th) in enumerate(kickoff_formation(field_, team, n)):
-                world.add_robot(team, rid, x, y, th, mode=cfg.mode(team))
+                world.add_robot(team, rid, x, y, th, mode=cfg.mode(team),
+                                config=cfg.controller, spec=cfg.sim.robot,
+                                controller=cfg.controller_runs_on)
         world.add_ball(0.0, 0.0)
         self.keys = list(world.robots())
         self.world_model, self.referee, self.teams = _make_parts(cfg, field_, self.ids)
@@ -325,6 +348,11 @@ class _Match:
             from experiments.match_ssl_log import SslLogRecorder
 
             self.ssl_log = SslLogRecorder(cfg.ssl_log, field_)
+        self.view = None
+        if cfg.view_port is not None:
+            from experiments.match_ssl_log import MatchViewFeed
+
+            self.view = MatchViewFeed(field_, cfg.view_port, cfg.view_speed)
         self.video = (MatchVideo(cfg.video, field_, every=cfg.video_every, title=title)
                       if cfg.video is not None else None)
         # Two parts of the world's clock, in this order within a tick: the kick
@@ -369,6 +397,8 @@ class _Match:
             self.stats.referee_event(event)
         if self.ssl_log is not None:
             self.ssl_log.frame(world.time_s, state, ref, referee_events)
+        if self.view is not None:
+            self.view.frame(world, state, ref, referee_events)
         if running:
             self._proximity_touch(world, state)
         self.stats.frame(running and ref.ball_in_play)
@@ -545,6 +575,8 @@ class _Match:
                 self.log.close()
             if self.video is not None:
                 self.video.close()
+            if self.view is not None:
+                self.view.close()
             if self.ssl_log is not None:
                 if sys.exc_info()[0] is None:
                     self.ssl_log.close()

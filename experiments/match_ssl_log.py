@@ -13,13 +13,29 @@ Each camera frame the match records what a league tool would have seen on the wi
 Times are simulated time from the epoch (t = 0 s is 1970-01-01T00:00:00Z): a match is
 not played in real time, and a fixed epoch keeps the same seed's log byte-identical.
 ``smallsize log info`` and ``smallsize log play`` read it like any league log.
+
+``smallsize match --view`` (:class:`MatchViewFeed`): the same messages, plus our
+``HeadingEstimates`` (each robot's true heading and the one its estimator holds), go
+to the web viewer (:class:`viewer.app.FeedView`) instead of a file, and the match is
+paced to ``speed`` × real time while it is watched. The feed only reads the world and
+sleeps: the match is the same, bit for bit, with or without it.
 """
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
+from typing import Protocol
 
-from sim2d.server_protocol import SeenRobot, detection_frame, detection_packet, geometry_packet
+from sim2d import World
+from sim2d.server_protocol import (
+    HeadingBelief,
+    SeenRobot,
+    detection_frame,
+    detection_packet,
+    estimates_message,
+    geometry_packet,
+)
 from sslproto.logfile import LogWriter, MessageType
 from strategy.referee.wire import TeamDetails, referee_message
 from strategy.types import Command, GameEvent, RefereeState, WorldState
@@ -38,17 +54,32 @@ def _ns(t_s: float) -> int:
     return round(t_s * 1e9)
 
 
+class RecordSink(Protocol):
+    """Where the recorder's records go (:class:`sslproto.logfile.LogWriter`, or a feed)."""
+
+    def write(self, receive_time_ns: int, message_type: int, payload: bytes) -> None: ...
+
+    def close(self) -> object: ...
+
+    def abort(self) -> None: ...
+
+
 class SslLogRecorder:
     """Writes one match's frames and referee messages to an SSL log file.
 
     Args:
         path: the file (``.log`` or ``.log.gz``); written atomically on :meth:`close`.
         field: the match's field (for the geometry packets).
+        sink: write the records here instead of a file at ``path``.
     """
 
-    def __init__(self, path: Path, field: Field) -> None:
+    def __init__(self, path: Path | None, field: Field, sink: RecordSink | None = None) -> None:
         self.field = field
-        self.writer = LogWriter(path, overwrite=True)
+        if sink is None:
+            if path is None:
+                raise ValueError("an SSL log recorder needs a path or a sink")
+            sink = LogWriter(path, overwrite=True)
+        self.writer: RecordSink = sink
         self.frames = 0
         self.referee_messages = 0
         self._next_geometry_s = 0.0
@@ -98,3 +129,69 @@ class SslLogRecorder:
     def abort(self) -> None:
         """Drop the file (nothing is left at its path)."""
         self.writer.abort()
+
+
+class _FeedSink:
+    """:class:`RecordSink` handing every record to a viewer feed (nothing to close)."""
+
+    def __init__(self, feed: object) -> None:
+        self.feed = feed
+
+    def write(self, receive_time_ns: int, message_type: int, payload: bytes) -> None:
+        self.feed.packet(int(message_type), payload)  # type: ignore[attr-defined]
+
+    def close(self) -> None:
+        return None
+
+    def abort(self) -> None:
+        return None
+
+
+class MatchViewFeed:
+    """The in-process match on the web viewer (module docstring).
+
+    Args:
+        field: the match's field.
+        port: the viewer's TCP port on 127.0.0.1 (0: any free port).
+        speed: simulated seconds per wall second while watched (> 0).
+    Raises OSError (one line) when the port cannot be opened.
+    """
+
+    def __init__(self, field: Field, port: int, speed: float = 1.0) -> None:
+        from viewer.app import FeedView
+        from viewer.state import ESTIMATES_TYPE
+
+        self.view = FeedView(port=port)
+        self.view.start()
+        self._estimates_type = ESTIMATES_TYPE
+        self.recorder = SslLogRecorder(None, field, sink=_FeedSink(self.view))
+        self.speed = float(speed)
+        self._wall0: float | None = None
+        self._t0_s = 0.0
+
+    @property
+    def url(self) -> str:
+        """The page's address."""
+        return self.view.server.url
+
+    def frame(self, world: World, state: WorldState, ref: RefereeState,
+              events: list[GameEvent]) -> None:
+        """One camera frame: the robots' beliefs (truth beside them), then the frame
+        as :meth:`SslLogRecorder.frame` writes it; then wait until its wall time."""
+        beliefs = [HeadingBelief(team, rid, th, world.robot_estimate(team, rid),
+                                 world.robot_controller(team, rid).mode)
+                   for team, rid, _, _, th in world.robot_poses()]
+        msg = estimates_message(beliefs, frame_number=self.recorder.frames,
+                                t_capture_s=world.time_s)
+        self.view.packet(self._estimates_type, msg.SerializeToString())
+        self.recorder.frame(world.time_s, state, ref, events)
+        now = time.monotonic()
+        if self._wall0 is None:
+            self._wall0, self._t0_s = now, world.time_s
+        ahead_s = self._wall0 + (world.time_s - self._t0_s) / self.speed - now
+        if ahead_s > 0:
+            time.sleep(ahead_s)
+
+    def close(self) -> None:
+        """Stop the viewer."""
+        self.view.close()

@@ -21,6 +21,10 @@ time):
    ``next_command`` NORMAL_START during PREPARE_KICKOFF_*. Timestamps map the simulated
    time onto the wall clock as the vision does (``epoch + simulated time``).
 
+``estimates`` (on by default, ``224.5.23.2:10040``): every frame each robot's true heading
+and the one its estimator holds (``HeadingEstimates``, our own message, not recorded),
+for ``smallsize view`` (docs/viewer.md).
+
 ``record``: every published packet (vision as type 4, referee as type 3) is written to an
 SSL log file (:class:`sslproto.logfile.LogWriter`, atomic: a temporary file renamed on
 close). The run ends after ``duration_s`` of simulated time or when ``should_stop()``
@@ -46,7 +50,7 @@ from experiments.placement import BallPlacer
 from experiments.worlds import FastWorldModel
 from sim2d.server import ServerConfig, SimServer
 from sim2d.world import World
-from sslproto.defaults import REFEREE, SIMULATOR_VISION
+from sslproto.defaults import ESTIMATES, REFEREE, SIMULATOR_VISION
 from sslproto.logfile import LogWriter, MessageType
 from sslproto.udp import LOOPBACK_INTERFACE, Address, PortInUseError, UdpSender
 from strategy.referee import Referee, RefereeConfig
@@ -82,6 +86,8 @@ class ServeOptions:
         listen_host: the address the ports are bound to.
         mode: the robots' heading estimator.
         controller: "python" or "firmware" (the C99 controller in the loop).
+        estimates: where each frame's true and believed headings go (our own
+            ``HeadingEstimates``, for ``smallsize view``), or None for none.
     """
 
     division: str = "B"
@@ -100,6 +106,7 @@ class ServeOptions:
     listen_host: str = "127.0.0.1"
     mode: str = "fusion"
     controller: str = "python"
+    estimates: Address | None = ESTIMATES
 
     def field(self) -> Field:
         """The division's field."""
@@ -112,7 +119,7 @@ class ServeOptions:
                             ttl=self.ttl, listen_host=self.listen_host,
                             control_port=self.control_port, blue_port=self.blue_port,
                             yellow_port=self.yellow_port, mode=self.mode,
-                            controller=self.controller)
+                            controller=self.controller, estimates=self.estimates)
 
 
 def kickoff_positions(field_: Field, n: int) -> dict[tuple[str, int], tuple[float, float, float]]:
@@ -324,6 +331,8 @@ def run_cli(options: ServeOptions) -> int:
         pace = "max speed" if options.speed is None else f"speed {options.speed:g}"
         referee = (f"; referee -> {options.referee_address}" if options.referee
                    else "; no referee")
+        if options.estimates is not None:
+            referee += f"; estimates -> {options.estimates}"
         print(f"serving Division {options.division} ({server.config.team_size} v "
               f"{server.config.team_size}, {pace}): control {server.port('control')}, blue "
               f"{server.port('blue')}, yellow {server.port('yellow')} on {options.listen_host}; "

@@ -38,6 +38,12 @@ camera frame at a time, datagrams are read between frames, and a server that fal
 than ``max_lag_s`` behind its schedule drops the backlog (counted in
 ``schedule_resets``) instead of sprinting.
 
+Heading estimates (``estimates``: an address, None by default here; ``sim serve`` turns
+them on): after every detection frame a ``HeadingEstimates`` datagram (our own message,
+:func:`~sim2d.server_protocol.estimates_message`) with each present robot's true heading
+and the one its onboard estimator holds, so that a viewer can show the heading error.
+It is not recorded: a recording stays a league log.
+
 Hooks: :meth:`add_frame_hook` runs a callable after every published frame (the referee
 of ``experiments.serve``); :meth:`emit` sends a packet through a sender and hands it to
 the recorder (anything with ``packet(message_type, payload, time_ns)``, e.g. an SSL log
@@ -63,10 +69,12 @@ from sim2d.clock import BASE_RATE_HZ, CAMERA_PERIOD_TICKS, ticks_for
 from sim2d.server_protocol import (
     TEAM_OF,
     CommandError,
+    HeadingBelief,
     VisionNoise,
     ball_at_dribbler,
     detection_frame,
     detection_packet,
+    estimates_message,
     geometry_packet,
     noisy_robots,
     robot_request,
@@ -127,6 +135,7 @@ class ServerConfig:
         mode: the robots' heading estimator.
         controller: what the robots' controllers run on, "python" (robot_ctrl) or
             "firmware" (the C99 controller, double build: the same robots bit for bit).
+        estimates: where each frame's ``HeadingEstimates`` go, or None (not published).
     """
 
     field: Field = dataclasses.field(default_factory=Field.division_b)
@@ -146,6 +155,7 @@ class ServerConfig:
     max_lag_s: float = 0.25
     mode: str = "fusion"
     controller: str = "python"
+    estimates: Address | None = None
 
     def __post_init__(self) -> None:
         if self.controller not in ("python", "firmware"):
@@ -202,6 +212,7 @@ class ServerCounters:
     frames: int = 0
     vision_packets: int = 0
     geometry_packets: int = 0
+    estimate_packets: int = 0
     packets_recorded: int = 0
     timeouts: int = 0
     schedule_resets: int = 0
@@ -285,6 +296,7 @@ class SimServer:
         self._anchor_tick = 0
         self._sockets: dict[str, socket.socket] = {}
         self._owned_sender: UdpSender | None = None
+        self._estimate_sender: UdpSender | None = None
         try:
             for name, port in (("control", config.control_port), ("blue", config.blue_port),
                                ("yellow", config.yellow_port)):
@@ -293,6 +305,9 @@ class SimServer:
                 self._owned_sender = UdpSender(config.vision, config.multicast_interface,
                                                config.ttl)
                 vision_sender = self._owned_sender
+            if config.estimates is not None:
+                self._estimate_sender = UdpSender(config.estimates, config.multicast_interface,
+                                                  config.ttl)
         except BaseException:
             self.close()
             raise
@@ -317,6 +332,9 @@ class SimServer:
         if self._owned_sender is not None:
             self._owned_sender.close()
             self._owned_sender = None
+        if self._estimate_sender is not None:
+            self._estimate_sender.close()
+            self._estimate_sender = None
 
     def __enter__(self) -> SimServer:
         return self
@@ -374,9 +392,26 @@ class SimServer:
                                 t_capture_camera_s=t_sim, robot_height_m=self._height_m)
         self.emit(self.vision_sender, VISION_MESSAGE_TYPE,
                   detection_packet(frame).SerializeToString())
+        if self._estimate_sender is not None:
+            self.publish_estimates(self.epoch_s + t_sim)
         self.frame_number += 1
         self.counters.frames += 1
         self.counters.vision_packets += 1
+
+    def publish_estimates(self, t_capture_s: float) -> None:
+        """Send the ``HeadingEstimates`` of the present robots (truth and belief; reads the
+        world, draws no random number, so the run is the same with or without it)."""
+        w = self.world
+        beliefs = [HeadingBelief(team, rid, th, w.robot_estimate(team, rid),
+                                 w.robot_controller(team, rid).mode)
+                   for team, rid, _, _, th in self.present_poses()]
+        payload = estimates_message(beliefs, frame_number=self.frame_number,
+                                    t_capture_s=t_capture_s).SerializeToString()
+        try:
+            self._estimate_sender.send(payload)  # type: ignore[union-attr]
+            self.counters.estimate_packets += 1
+        except OSError:
+            self.counters.send_errors += 1
 
     def _check_timeouts(self, tick: int) -> None:
         """Stop every robot whose last command is older than the timeout (once)."""

@@ -41,6 +41,7 @@ import numpy as np
 from robot_ctrl import MotionCommand, OmniKinematics
 from sim2d.actuators import DRIBBLER_HALF_WIDTH_M, DRIBBLER_REACH_M
 from sslproto.messages import (
+    HeadingEstimates,
     RobotCommand,
     SimulatorError,
     SSL_DetectionFrame,
@@ -312,6 +313,32 @@ def detection_packet(frame: SSL_DetectionFrame) -> SSL_WrapperPacket:
     return packet
 
 
+@dataclass(frozen=True, slots=True)
+class HeadingBelief:
+    """One robot's true heading and the one its onboard estimator holds (rad)."""
+
+    team: str
+    robot_id: int
+    true_heading_rad: float
+    believed_heading_rad: float
+    estimator: str
+
+
+def estimates_message(beliefs: list[HeadingBelief], *, frame_number: int,
+                      t_capture_s: float) -> HeadingEstimates:
+    """``HeadingEstimates`` (our own message, ``sslproto/smallsize_estimates.proto``) of
+    one camera frame: per robot the true and the believed heading, rad, unrounded."""
+    msg = HeadingEstimates(frame_number=int(frame_number) & 0xFFFFFFFF,
+                           t_capture=float(t_capture_s))
+    for b in beliefs:
+        r = msg.robots.add(true_heading=float(b.true_heading_rad),
+                           believed_heading=float(b.believed_heading_rad),
+                           estimator=b.estimator)
+        r.robot_id.id = int(b.robot_id)
+        r.robot_id.team = Team.Value(b.team.upper())
+    return msg
+
+
 def geometry_packet(field: Field) -> SSL_WrapperPacket:
     """The wrapper packet of the field's geometry (sizes, lines, arcs, defense areas as
     SSL-Vision sends them, :func:`vision.wire.geometry_data`; no camera calibration: the
@@ -328,12 +355,14 @@ __all__ = [
     "TEAM_OF",
     "CommandError",
     "CommandLimits",
+    "HeadingBelief",
     "RobotRequest",
     "SeenRobot",
     "VisionNoise",
     "ball_at_dribbler",
     "detection_frame",
     "detection_packet",
+    "estimates_message",
     "geometry_packet",
     "global_velocity_command",
     "local_velocity_command",

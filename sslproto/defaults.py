@@ -11,6 +11,9 @@ VISION_LEGACY = Address("224.5.23.2", 10005)
 """The 2010 vision format (legacy logs only)."""
 SIMULATOR_VISION = Address("224.5.23.2", 10020)
 """A simulator's vision output (``SSL_WrapperPacket``), apart from a real SSL-Vision."""
+ESTIMATES = Address("224.5.23.2", 10040)
+"""Our simulator's heading estimates beside the truth (``HeadingEstimates``, our own
+message, not a league format; a port no league program uses)."""
 TRACKER = Address("224.5.23.2", 10010)
 """Tracked objects (``TrackerWrapperPacket``)."""
 REFEREE = Address("224.5.23.1", 10003)
@@ -31,6 +34,7 @@ GC_REMOTE_CONTROL_PORT = 10011
 """TCP port of the game controller for a team's remote control (length-delimited)."""
 
 __all__ = [
+    "ESTIMATES",
     "GC_AUTOREF_PORT",
     "GC_REMOTE_CONTROL_PORT",
     "GC_TEAM_PORT",

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from google.protobuf.message import DecodeError, Message
 
+from sslproto.smallsize_estimates_pb2 import HeadingEstimates, RobotHeadingEstimate
 from sslproto.ssl_gc_common_pb2 import Division, RobotId, Team
 from sslproto.ssl_gc_game_event_pb2 import GameEvent
 from sslproto.ssl_gc_geometry_pb2 import Vector2, Vector3
@@ -78,6 +79,7 @@ __all__ = [
     "Division",
     "GameEvent",
     "GameEventProposalGroup",
+    "HeadingEstimates",
     "HullColor",
     "KickedBall",
     "MatchType",
@@ -91,6 +93,7 @@ __all__ = [
     "RobotControl",
     "RobotControlResponse",
     "RobotFeedback",
+    "RobotHeadingEstimate",
     "RobotId",
     "RobotLimits",
     "RobotMoveCommand",

@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PACKAGES = ("robot_ctrl", "sslproto", "vision", "sim2d", "strategy", "experiments")
+PACKAGES = ("robot_ctrl", "sslproto", "vision", "sim2d", "strategy", "viewer",
+            "experiments")
 
 ALLOWED: dict[str, frozenset[str]] = {
     "robot_ctrl": frozenset(),
@@ -24,7 +25,10 @@ ALLOWED: dict[str, frozenset[str]] = {
     "vision": frozenset({"robot_ctrl", "sslproto"}),
     "sim2d": frozenset({"robot_ctrl", "sslproto", "vision"}),
     "strategy": frozenset({"robot_ctrl", "sslproto", "vision"}),
-    "experiments": frozenset({"robot_ctrl", "sslproto", "vision", "sim2d", "strategy"}),
+    # The web viewer is a league tool: the wire formats and the field's facts only.
+    "viewer": frozenset({"sslproto", "vision"}),
+    "experiments": frozenset({"robot_ctrl", "sslproto", "vision", "sim2d", "strategy",
+                              "viewer"}),
 }
 """Row: the importing package; value: the project packages it may import (itself aside)."""
 

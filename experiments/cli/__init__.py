@@ -15,6 +15,7 @@ thin and call library functions:
 * :mod:`.firmware` — ``firmware config`` (the C controller's constants)
 * :mod:`.fuzz` — ``fuzz TARGET --seconds N`` (fuzzing every reader of outside data)
 * :mod:`.log` — ``log info|play`` (SSL log files: summarize, publish at the recorded pace)
+* :mod:`.view` — ``view`` (the web viewer: a live stream or a recording)
 * :mod:`.team` — ``team`` (our team AI as a network client: SSL vision + referee in,
   RobotControl out)
 
@@ -48,6 +49,7 @@ from experiments.cli import (
     sim,
     study,
     team,
+    view,
     vision,
 )
 from experiments.cli.common import Parser
@@ -75,6 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
     fuzz.register(sub)
     log.register(sub)
     team.register(sub)
+    view.register(sub)
     study.register(sub)
     return parser
 

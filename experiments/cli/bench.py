@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+
+from experiments.cli.common import add_force
 
 
 def _cmd_bench_control(args: argparse.Namespace) -> int:
@@ -23,29 +26,49 @@ def _cmd_bench_control(args: argparse.Namespace) -> int:
 
 def _cmd_bench_sim(args: argparse.Namespace) -> int:
     from experiments.bench import bench_sim
+    from experiments.cli.common import fail
 
-    result = bench_sim()
+    try:
+        result = bench_sim(controller=args.controller)
+    except ValueError as exc:
+        return fail("bench sim", exc)
     fw = result.rtf_12_robots_firmware
     if args.json:
         print(json.dumps({
+            "controller": result.controller,
             "rtf_single": round(result.rtf_single, 2),
+            "rtf_single_python": round(result.rtf_single_python, 2),
             "rtf_12_robots": round(result.rtf_12_robots, 2),
+            "rtf_12_robots_python": round(result.rtf_12_robots_python, 2),
             "rtf_12_robots_firmware": None if fw is None else round(fw, 2),
             "firmware_speedup": (None if result.firmware_speedup is None
                                  else round(result.firmware_speedup, 2)),
-            "reference": {"pymunk_alone_rtf": round(result.reference_pymunk_rtf, 1)}}))
+            "rtf_push_12_robots": round(result.rtf_push_12_robots, 2),
+            "scaling": [{"robots": p.robots, "rtf": round(p.rtf, 2),
+                         "pymunk_alone_rtf": round(p.reference_pymunk_rtf, 1),
+                         "ratio": round(p.ratio, 4)} for p in result.scaling],
+            "reference": {"pymunk_alone_rtf": round(result.reference_pymunk_rtf, 1),
+                          "push_pymunk_alone_rtf": round(result.reference_push_pymunk_rtf,
+                                                         1)}}))
         return 0
-    print("Simulated seconds per wall second (median of 5 runs of 5 s)")
-    print(f"  one robot, lab floor             {result.rtf_single:7.1f} x real time")
-    print(f"  12 robots + ball, Division B     {result.rtf_12_robots:7.1f} x real time "
+    print(f"Simulated seconds per wall second (median of 5 runs of 5 s; {result.controller} "
+          "controllers unless named)")
+    print(f"  one robot, lab floor             {result.rtf_single:7.1f} x real time "
+          f"(Python controller {result.rtf_single_python:.1f})")
+    print(f"  12 robots + ball, Division B     {result.rtf_12_robots_python:7.1f} x real time "
           "(Python controllers)")
     if fw is None:
-        print("  12 robots, firmware controllers  (no C compiler)")
+        print("  12 robots, firmware controllers  (no compiled controller)")
     else:
         print(f"  12 robots, firmware controllers  {fw:7.1f} x real time "
               f"({result.firmware_speedup:.2f}x the Python controllers)")
+    print(f"  12 robots pushing, 10 s          {result.rtf_push_12_robots:7.1f} x real time "
+          f"(pymunk alone {result.reference_push_pymunk_rtf:.1f})")
     print(f"  reference: pymunk alone, same bodies {result.reference_pymunk_rtf:7.1f} "
           "x real time")
+    print("  robots per world:  " + "  ".join(
+        f"{p.robots}: {p.rtf:.1f}x ({p.ratio:.3f} of pymunk's {p.reference_pymunk_rtf:.0f}x)"
+        for p in result.scaling))
     return 0
 
 
@@ -61,20 +84,55 @@ def _cmd_bench_render(args: argparse.Namespace) -> int:
     return 0
 
 
+VISION_SIZES_PX = ((780, 580), (1024, 768), (1920, 1200))
+"""Image sizes of ``bench vision``'s resolution series (the same view, finer pixels)."""
+VISION_ROBOTS = (0, 12, 22)
+"""Robots in view of its content series (780 × 580)."""
+
+
+def _vision_case(width_px: int, height_px: int, robots: int) -> object:
+    """A :class:`vision.bench.SeriesCase`: the lab camera (focal length scaled with the
+    width, so every size sees the same field) and ``robots`` robots on a grid, both
+    teams, a ball; four frames of one seed."""
+    from sim2d import Field
+    from sim2d.camera import BallView, CameraParams, FrameRenderer, RobotView
+    from vision.bench import SeriesCase
+
+    params = CameraParams(width_px=width_px, height_px=height_px,
+                          focal_px=560.0 * width_px / 780.0)
+    renderer = FrameRenderer(params.calibration(), Field.lab(), seed=3)
+    spots = [(-2.1 + 0.84 * i, -1.15 + 0.77 * j) for j in range(4) for i in range(6)]
+    views = [RobotView("blue" if k % 2 else "yellow", k % 16, x + 0.05 * math.sin(k), y,
+                       0.9 * k) for k, (x, y) in enumerate(spots[:robots])]
+    frames = tuple(renderer.render(views, [BallView(0.35, -0.1)]) for _ in range(4))
+    label = f"{width_px}x{height_px}, {robots} robots"
+    return SeriesCase(label, frames, renderer.calibration, robots)
+
+
 def _cmd_bench_vision(args: argparse.Namespace) -> int:
     from experiments.bench import benchmark_scene
-    from vision.bench import bench_vision
+    from vision.bench import bench_series, bench_vision
 
     renderer, robots, balls = benchmark_scene()
     frames = [renderer.render(robots, balls) for _ in range(8)]
     result = bench_vision(frames, renderer.calibration, None)
+    cases = [_vision_case(w, h, 12) for w, h in VISION_SIZES_PX]
+    cases += [_vision_case(780, 580, n) for n in VISION_ROBOTS if n != 12]
+    series = bench_series(cases)
     if args.json:
-        print(json.dumps({k: round(float(v), 2) for k, v in result.items()}))
+        doc: dict[str, object] = {k: round(float(v), 2) for k, v in result.items()}
+        doc["series"] = [{k: round(v, 2) if isinstance(v, float) else v for k, v in c.items()}
+                         for c in series]
+        print(json.dumps(doc))
         return 0
     print("vision pipeline, 12 robots + ball at 780 × 580, one core")
     print(f"  undistort points: {result['fps_points']:7.0f} frames/s")
     print(f"  undistort frame:  {result['fps_frame']:7.0f} frames/s")
     print(f"  cost / one cvtColor pass: {result['ratio_to_cvtcolor']:.1f}x")
+    print("scaling (undistort points, one core; reference: one cvtColor of the same frames)")
+    for c in series:
+        print(f"  {c['label']:26s} {c['fps']:7.0f} frames/s   cvtColor {c['fps_cvtcolor']:7.0f}"
+              f" /s   {c['ratio_to_cvtcolor']:5.1f}x")
     return 0
 
 
@@ -161,6 +219,31 @@ def _cmd_bench_study(args: argparse.Namespace) -> int:
     return 0 if bench.identical else 1
 
 
+def _cmd_bench_plot(args: argparse.Namespace) -> int:
+    from experiments.cli.common import fail
+    from experiments.outputs import OutputError, OutputSet
+    from experiments.scaling_plot import BenchDocs, PlotInputError, load_doc, scaling_figure
+
+    given = {"sim": (args.sim, "scaling"), "vision": (args.vision, "series"),
+             "match": (args.match, "series"), "study": (args.study, "local_jobs1_s")}
+    if all(path is None for path, _ in given.values()):
+        return fail("bench plot", "give at least one of --sim, --vision, --match, --study")
+    try:
+        docs = BenchDocs(**{name: None if path is None else load_doc(path, key)
+                            for name, (path, key) in given.items()})
+    except PlotInputError as exc:
+        return fail("bench plot", exc)
+    outputs = OutputSet(inputs=tuple(p for p, _ in given.values() if p), force=args.force)
+    try:
+        tmp = outputs.file(args.out, "--out")
+    except OutputError as exc:
+        return fail("bench plot", exc)
+    with outputs:
+        scaling_figure(docs, tmp, machine=args.title or "")
+    print(f"wrote {args.out}")
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     """Add ``bench`` to the ``smallsize`` subcommands; returns its group (other modules
     add their targets to it)."""
@@ -171,6 +254,9 @@ def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     control.set_defaults(func=_cmd_bench_control)
     sim = bench_sub.add_parser("sim", help="simulator real-time factors")
     sim.add_argument("--json", action="store_true", help="print JSON")
+    sim.add_argument("--controller", choices=("firmware", "python"), default=None,
+                     help="the robots' controllers in the headline figures (default "
+                          "firmware when its compiled controller loads, else python)")
     sim.set_defaults(func=_cmd_bench_sim)
     rend = bench_sub.add_parser("render", help="camera renderer frames per second")
     rend.add_argument("--json", action="store_true", help="print JSON")
@@ -197,4 +283,14 @@ def register(sub: argparse._SubParsersAction) -> argparse._SubParsersAction:
     study.add_argument("--duration", type=float, default=60.0,
                        help="length of each match, s (default 60)")
     study.set_defaults(func=_cmd_bench_study)
+    plot = bench_sub.add_parser("plot", help="the scaling figure of BENCHMARKS.md from the "
+                                "benches' --json outputs (each panel beside its reference)")
+    for flag, bench_name in (("--sim", "sim"), ("--vision", "vision"), ("--match", "match"),
+                             ("--study", "study")):
+        plot.add_argument(flag, metavar="FILE.json",
+                          help=f"the output of smallsize bench {bench_name} --json")
+    plot.add_argument("--out", required=True, metavar="OUT.png", help="the figure (PNG)")
+    plot.add_argument("--title", help="a line above the panels (e.g. the machine)")
+    add_force(plot)
+    plot.set_defaults(func=_cmd_bench_plot)
     return bench_sub

@@ -6,10 +6,11 @@ Registered into the ``smallsize`` parser by :func:`register` (called from
     smallsize match [--division B|A] [--duration S] [--blue MODE] [--yellow MODE]
                     [--seed N] [--vision fast|camera] [--video OUT.mp4]
                     [--log OUT.jsonl] [--ssl-log OUT.log] [--json OUT.json]
+                    [--controller firmware|python] [--view [--view-port 8082] [--view-speed X]]
     smallsize tournament --matches N --blue MODE --yellow MODE [--jobs N]
                     [--duration S] [--seed N] [--json OUT]
                     [--backend local|ray] [--address HOST:PORT|auto]
-    smallsize bench match [--json] [--profile]
+    smallsize bench match [--json] [--profile] [--controller firmware|python] [--quick]
 
 Bad values exit with code 2 and a message on stderr; so do output paths
 (``--json``, ``--log``, ``--video``) that cannot be written or exist (without
@@ -45,6 +46,7 @@ from experiments.cli.common import (
     check_jobs,
     check_seed_span,
     finite_float,
+    positive_float,
     report_task_errors,
     seed,
 )
@@ -121,7 +123,10 @@ def _cmd_match(args: argparse.Namespace) -> int:
                                 vision=args.vision,
                                 video=Path(args.video) if args.video else None,
                                 log=Path(args.log) if args.log else None,
-                                ssl_log=Path(args.ssl_log) if args.ssl_log else None)
+                                ssl_log=Path(args.ssl_log) if args.ssl_log else None,
+                                view_port=args.view_port if args.view else None,
+                                view_speed=args.view_speed,
+                                controller_runs_on=args.controller)
     except ValueError as exc:
         return _fail("match", str(exc))
     if args.video and not args.video.lower().endswith(".mp4"):
@@ -136,6 +141,9 @@ def _cmd_match(args: argparse.Namespace) -> int:
     except OutputError as exc:
         outputs.discard()
         return _fail("match", str(exc))
+    if args.view:
+        print(f"viewer on http://127.0.0.1:{args.view_port}/ (the match plays at "
+              f"{args.view_speed:g}× real time)", flush=True)
     with outputs:
         try:
             result = match.run_match(replace(cfg, video=video_tmp, log=log_tmp,
@@ -238,25 +246,34 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench_match(args: argparse.Namespace) -> int:
-    from experiments.match_bench import measure_match, profile_match, warm_up
+    from experiments.match_bench import bench_match_series, profile_match
 
     message = check_duration(args.duration, "--duration", args.allow_long)
     if message:
         return _fail("bench match", message)
     if args.profile:
-        print(profile_match(args.duration))
+        print(profile_match(args.duration, controller=args.controller))
         return 0
-    warm_up()
-    timings = [measure_match(args.duration, seed=1 + k) for k in range(args.repeats)]
-    wall = sorted(t.rtf_wall for t in timings)[len(timings) // 2]
-    cpu = sorted(t.rtf_cpu for t in timings)[len(timings) // 2]
+    points = bench_match_series(args.duration, args.repeats, controller=args.controller,
+                                divisions=("B",) if args.quick else ("B", "A"))
+    six = points[0]
     if args.json:
-        print(json.dumps({"rtf_match_wall": round(wall, 2), "rtf_match_cpu": round(cpu, 2)}))
+        print(json.dumps({
+            "controller": args.controller,
+            "rtf_match_wall": round(six.rtf_wall, 2), "rtf_match_cpu": round(six.rtf_cpu, 2),
+            "series": [{"division": p.division, "robots_per_team": p.robots_per_team,
+                        "rtf_match_wall": round(p.rtf_wall, 2),
+                        "rtf_match_cpu": round(p.rtf_cpu, 2),
+                        "simulator_alone_rtf": round(p.simulator_alone_rtf, 2),
+                        "ratio": round(p.ratio, 3)} for p in points]}))
         return 0
-    print(f"6 v 6 Division B match (physics, sensors, controllers, fast vision, referee, "
-          f"team AIs), median of {args.repeats} matches of {args.duration:g} s")
-    print(f"  {wall:6.1f}× real time (wall clock)")
-    print(f"  {cpu:6.1f}× real time (CPU time of the process, one core)")
+    print(f"matches (physics, sensors, {args.controller} controllers, fast vision, referee, "
+          f"team AIs), median of {args.repeats} matches of {args.duration:g} s, each beside "
+          "its simulator alone (same world, no game)")
+    for p in points:
+        print(f"  {p.robots_per_team} v {p.robots_per_team} Division {p.division}: "
+              f"{p.rtf_wall:6.1f}× real time (wall clock), {p.rtf_cpu:6.1f}× (CPU time); "
+              f"simulator alone {p.simulator_alone_rtf:6.1f}× (ratio {p.ratio:.2f})")
     return 0
 
 
@@ -294,6 +311,17 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
                        help="write the match as an SSL log file (.log or .log.gz): the "
                             "detections the teams saw and the referee's messages")
     match.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
+    match.add_argument("--controller", choices=("firmware", "python"), default="firmware",
+                       help="what runs each robot's controller: the C99 firmware (double "
+                            "build, the default: the same match bit for bit, faster) or the "
+                            "Python reference")
+    match.add_argument("--view", action="store_true",
+                       help="watch the match in the web viewer (smallsize view) while it "
+                            "plays, paced to --view-speed × real time; results unchanged")
+    match.add_argument("--view-port", type=bounded_int(0, 65535), default=8082,
+                       metavar="PORT", help="the viewer's TCP port (default 8082)")
+    match.add_argument("--view-speed", type=positive_float, default=1.0, metavar="X",
+                       help="simulated seconds per wall second while viewed (default 1)")
     add_force(match)
     match.set_defaults(func=_cmd_match)
 
@@ -318,7 +346,8 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
     add_force(tour)
     tour.set_defaults(func=_cmd_tournament)
 
-    bench = bench_sub.add_parser("match", help="real-time factor of a simulated 6 v 6 match")
+    bench = bench_sub.add_parser("match", help="real-time factor of simulated 6 v 6 and "
+                                 "11 v 11 matches")
     bench.add_argument("--json", action="store_true", help="print JSON")
     bench.add_argument("--duration", type=finite_float, default=20.0, metavar="S",
                        help="length of each timed match, s (> 0, at most "
@@ -328,6 +357,11 @@ def register(sub: argparse._SubParsersAction, bench_sub: argparse._SubParsersAct
                        help=f"timed matches, 1-{MAX_REPEATS} (default 3)")
     bench.add_argument("--profile", action="store_true",
                        help="cProfile one match and print where the time goes")
+    bench.add_argument("--controller", choices=("firmware", "python"), default="firmware",
+                       help="what the robots' controllers run on (default firmware: the "
+                            "C99 controller, the same match bit for bit)")
+    bench.add_argument("--quick", action="store_true",
+                       help="6 v 6 only (no 11 v 11 Division A match)")
     bench.set_defaults(func=_cmd_bench_match)
 
 

@@ -25,7 +25,7 @@ def test_the_generator_is_the_pinned_one():
 
 def test_regenerating_gives_the_checked_in_files_byte_for_byte(tmp_path):
     fresh = generate.generate(tmp_path)
-    assert len(fresh) == 2 * len(generate.proto_files()) == 28
+    assert len(fresh) == 2 * len(generate.proto_files()) == 30
     for f in fresh:
         checked_in = generate.PACKAGE_DIR / f.name
         assert checked_in.read_bytes() == f.read_bytes(), f.name
