@@ -97,7 +97,7 @@ def _match_panel(ax, doc: dict | None) -> None:
     labels = [f"{p['robots_per_team']} v {p['robots_per_team']}" for p in series]
     x = range(len(series))
     ax.bar([i - 0.2 for i in x], [p["rtf_match_wall"] for p in series], 0.4,
-           label="match (whole process)")
+           label="match (physics, controllers, AIs, referee)")
     ax.bar([i + 0.2 for i in x], [p["simulator_alone_rtf"] for p in series], 0.4,
            label="simulator alone, same world")
     ax.set_xticks(list(x))

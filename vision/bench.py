@@ -17,8 +17,18 @@ import cv2
 import numpy as np
 
 from vision.calibration import CameraCalibration
-from vision.colors import ColorProfile
+from vision.colors import ColorProfile, use_full_table
 from vision.pipeline import VisionPipeline
+
+
+def _steady(pipe: VisionPipeline, frame: np.ndarray) -> VisionPipeline:
+    """``pipe`` after its first frame (its colour profile fitted if it had none), in the
+    state of a long run: classifying through the full colour table
+    (:func:`vision.colors.use_full_table`; the first ≈ 110 frames of a run classify
+    through the per-channel tables, ≈ 1.5 ``cvtColor`` passes dearer)."""
+    pipe.process(frame)
+    use_full_table(pipe.profile)
+    return pipe
 
 
 def _seconds_per_frame(step: Callable[[np.ndarray], object], frames: list[np.ndarray],
@@ -55,11 +65,12 @@ def bench_vision(frames: list[np.ndarray], calibration: CameraCalibration | None
     previous = cv2.getNumThreads()
     cv2.setNumThreads(1)
     try:
-        points = VisionPipeline(calibration, profile, undistort="points")
+        points = _steady(VisionPipeline(calibration, profile, undistort="points"), frames[0])
         t_points = _seconds_per_frame(points.process, frames, repeats, min_seconds)
         t_frame = float("nan")
         if calibration is not None:
-            remapped = VisionPipeline(calibration, profile, undistort="frame")
+            remapped = _steady(VisionPipeline(calibration, profile, undistort="frame"),
+                               frames[0])
             t_frame = _seconds_per_frame(remapped.process, frames, repeats, min_seconds)
         t_hsv = _seconds_per_frame(lambda f: cv2.cvtColor(f, cv2.COLOR_BGR2HSV), frames,
                                    repeats, min_seconds)
@@ -108,7 +119,8 @@ def bench_series(cases: list[SeriesCase], profile: ColorProfile | None = None,
         for case in cases:
             frames = list(case.frames)
             colors = profile if profile is not None else auto_calibrate(frames[0])
-            pipe = VisionPipeline(case.calibration, colors, undistort="points")
+            pipe = _steady(VisionPipeline(case.calibration, colors, undistort="points"),
+                           frames[0])
             t_pipe, t_hsv, ratios = [], [], []
             for _ in range(repeats):  # interleaved: a busy machine slows both alike
                 t_pipe.append(_seconds_per_frame(pipe.process, frames, 1, min_seconds))

@@ -228,11 +228,48 @@ def _tables(profile: ColorProfile) -> np.ndarray:
     return tables
 
 
+FULL_TABLE_AFTER_PIXELS = 50_000_000
+"""Pixels a profile classifies through its per-channel tables before :func:`classify`
+builds its 2²⁴-entry table (≈ 110 frames of 780 × 580; :mod:`vision.color_lut_full`):
+the table costs ≈ 0.2 s and the numba import once, and saves ≈ 1.5 ``cvtColor`` passes
+on every later frame. The bits are the same either way."""
+
+_pixels_seen: dict[ColorProfile, int] = {}
+
+
+@functools.lru_cache(maxsize=2)
+def _full_table(profile: ColorProfile) -> np.ndarray:
+    from vision.color_lut_full import full_table
+
+    table = full_table(_tables(profile))
+    table.flags.writeable = False
+    return table
+
+
+def use_full_table(profile: ColorProfile) -> None:
+    """Build ``profile``'s 2²⁴-entry table now and classify with it from here on (what a
+    long run reaches after :data:`FULL_TABLE_AFTER_PIXELS`; benches time that steady
+    state)."""
+    _full_table(profile)
+    _pixels_seen[profile] = max(_pixels_seen.get(profile, 0), FULL_TABLE_AFTER_PIXELS)
+
+
 def classify(frame_bgr: np.ndarray, profile: ColorProfile) -> ColorMasks:
     """Classes of every pixel: bit i where the pixel's HSV lies in class i's box.
 
     Exactly the boxes' decision, computed as the AND of one table lookup per HSV channel
-    (:mod:`vision.color_lut`), the way SSL-Vision's CMVision thresholds.
+    (:mod:`vision.color_lut`), the way SSL-Vision's CMVision thresholds; once the profile
+    has classified :data:`FULL_TABLE_AFTER_PIXELS` pixels, by one lookup per pixel in
+    the 2²⁴-entry table built from those channel tables (the same bits, faster).
     """
     check_bgr(frame_bgr)
-    return ColorMasks(classify_bits(np.ascontiguousarray(frame_bgr), _tables(profile)))
+    frame = np.ascontiguousarray(frame_bgr)
+    seen = _pixels_seen.get(profile, 0)
+    if seen >= FULL_TABLE_AFTER_PIXELS:
+        from vision.color_lut_full import lookup_bits
+
+        return ColorMasks(lookup_bits(frame, _full_table(profile)))
+    if len(_pixels_seen) >= 64 and profile not in _pixels_seen:
+        _pixels_seen.clear()  # bounded: profiles fitted per clip come and go
+    _pixels_seen[profile] = seen + frame.shape[0] * frame.shape[1]
+    return ColorMasks(classify_bits(frame, _tables(profile)))

@@ -58,3 +58,30 @@ def test_a_strided_frame_is_classified_like_its_copy():
                                         channel_tables(((0, 179, 50, 255, 50, 255),))),
                           classify(view, ColorProfile(*(HsvRange(0, 179, 50, 255, 50, 255),)
                                                       * 5)).bits & 1)
+
+
+def test_the_full_table_holds_the_channel_decision_for_every_colour():
+    from vision.color_lut_full import full_table
+
+    for profile in (DEFAULT_PROFILE, WRAPPING):
+        tables = channel_tables(tuple(
+            (r.h_min, r.h_max, r.s_min, r.s_max, r.v_min, r.v_max)
+            for r in (profile.range_of(c) for c in COLOR_NAMES)))
+        assert np.array_equal(full_table(tables),
+                              classify_bits(all_colors_bgr(), tables).reshape(-1))
+
+
+@pytest.mark.parametrize("profile", [DEFAULT_PROFILE, WRAPPING], ids=["default", "wrapping"])
+def test_classify_gives_the_same_bits_before_and_after_it_switches_to_the_full_table(
+        profile, monkeypatch):
+    import vision.colors as colors
+
+    monkeypatch.setattr(colors, "FULL_TABLE_AFTER_PIXELS", 3 * 256 * 320)
+    monkeypatch.setattr(colors, "_pixels_seen", {})
+    rng = np.random.default_rng(5)
+    frames = [rng.integers(0, 256, (256, 320, 3), dtype=np.uint8) for _ in range(6)]
+    frames.append(np.ascontiguousarray(frames[0][:, ::-1]))
+    for k, frame in enumerate(frames):
+        assert np.array_equal(classify(frame, profile).bits,
+                              _reference_bits(frame, profile)), k
+    assert colors._pixels_seen[profile] == 3 * 256 * 320  # it stopped counting: switched
