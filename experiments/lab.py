@@ -35,11 +35,19 @@ class Lab:
         robot: what the robot's controller believes and runs.
         design: the geometry the robot was built to (wheel angles, radius,
             contact distances); None: ``robot.robot``'s.
+        controller_runs_on: "firmware" (the C99 controller, double build: every trial
+            bit for bit as "python", and faster) or "python" (``robot_ctrl``).
     """
 
     sim: SimConfig = field(default_factory=SimConfig)
     robot: ControllerConfig = field(default_factory=ControllerConfig)
     design: RobotParams | None = None
+    controller_runs_on: str = "firmware"
+
+    def __post_init__(self) -> None:
+        if self.controller_runs_on not in ("firmware", "python"):
+            raise ValueError("controller_runs_on: must be 'firmware' or 'python', "
+                             f"got {self.controller_runs_on!r}")
 
     @property
     def drawing(self) -> RobotParams:
@@ -90,7 +98,8 @@ class Lab:
         base = spec if spec is not None else self.sim.robot
         built = same_robot_spec(self.drawing, cfg.robot, base)
         world.add_robot(team, robot_id, x_m, y_m, theta_rad, mode=mode, config=cfg,
-                        spec=built if built is not None else base)
+                        spec=built if built is not None else base,
+                        controller=self.controller_runs_on)
 
     def rig(self, world: World, seed: int, vision: bool = True) -> VisionRig:
         """This lab's overhead camera and vision over ``world``; vision assumes the
