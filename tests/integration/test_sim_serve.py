@@ -22,18 +22,9 @@ from sslproto.messages import (
     SSL_WrapperPacket,
     Team,
 )
+from tests.integration.ports import free_ports
 
 SMALLSIZE = [sys.executable, "-c", "import sys; from experiments.cli import main; sys.exit(main())"]
-
-
-def _free_ports(n: int) -> list[int]:
-    socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
-    for s in socks:
-        s.bind(("127.0.0.1", 0))
-    ports = [s.getsockname()[1] for s in socks]
-    for s in socks:
-        s.close()
-    return ports
 
 
 def _udp(port: int = 0) -> socket.socket:
@@ -97,7 +88,7 @@ def _commands() -> tuple[bytes, bytes]:
 
 
 def test_sim_serve_end_to_end(tmp_path: Path) -> None:
-    control, blue_port, yellow_port, vision_port, referee_port = _free_ports(5)
+    control, blue_port, yellow_port, vision_port, referee_port = free_ports(5)
     log = tmp_path / "serve.log"
     vision = Vision(_udp(vision_port))
     referee = _udp(referee_port)
@@ -214,7 +205,7 @@ def test_sim_serve_end_to_end(tmp_path: Path) -> None:
 
 
 def test_sim_serve_pacing_interrupt_and_taken_port(tmp_path: Path) -> None:
-    control, blue_port, yellow_port, vision_port = _free_ports(4)
+    control, blue_port, yellow_port, vision_port = free_ports(4)
     ports = ["--control-port", str(control), "--blue-port", str(blue_port),
              "--yellow-port", str(yellow_port), "--vision-address", f"127.0.0.1:{vision_port}",
              "--no-referee"]

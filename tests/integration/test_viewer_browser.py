@@ -33,6 +33,7 @@ import pytest
 from sslproto.logfile import LogWriter
 from sslproto.messages import GameEvent, Referee, SimulatorCommand, SSL_WrapperPacket
 from sslproto.udp import Address, UdpReceiver
+from tests.integration.ports import free_ports
 from viewer.app import LiveView, recording_view
 from vision.field import Field
 from vision.wire import field_size
@@ -42,16 +43,6 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 PIXEL_TOLERANCE = 2.0
 """Drawn robot centre against the expected projection, px."""
 TEAM_RGB = {"blue": (0x2F, 0x7F, 0xE0), "yellow": (0xF0, 0xD0, 0x00)}
-
-
-def _free_ports(kind: int, n: int) -> list[int]:
-    socks = [socket.socket(socket.AF_INET, kind) for _ in range(n)]
-    for s in socks:
-        s.bind(("127.0.0.1", 0))
-    ports = [s.getsockname()[1] for s in socks]
-    for s in socks:
-        s.close()
-    return ports
 
 
 @pytest.fixture(scope="module")
@@ -149,8 +140,7 @@ def _wait(page, packets: _Packets, predicate: str, timeout_s: float = 20.0) -> d
 
 @pytest.mark.claims
 def test_a_served_simulation_live(browser, tmp_path):
-    control, blue, yellow, vision_port, referee_port, estimate_port = _free_ports(
-        socket.SOCK_DGRAM, 6)
+    control, blue, yellow, vision_port, referee_port, estimate_port = free_ports(6)
     vision = Address("224.5.23.2", vision_port)
     referee = Address("224.5.23.1", referee_port)
     estimates = Address("224.5.23.2", estimate_port)
@@ -239,7 +229,7 @@ def test_sim_serve_publishes_true_and_believed_headings():
             self.payloads.append(payload)
             return len(payload)
 
-    port = _free_ports(socket.SOCK_DGRAM, 1)[0]
+    port = free_ports(1)[0]
     receiver = UdpReceiver(Address("127.0.0.1", port))
     runs = {}
     try:
@@ -425,7 +415,7 @@ def test_match_view_leaves_the_result_unchanged():
 
 @pytest.mark.claims
 def test_match_view_in_the_browser(browser, tmp_path):
-    port = _free_ports(socket.SOCK_STREAM, 1)[0]
+    port = free_ports(1, socket.SOCK_STREAM)[0]
     proc = subprocess.Popen([*SMALLSIZE, "match", "--duration", "20", "--seed", "4",
                              "--view", "--view-port", str(port), "--view-speed", "2"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
